@@ -1,0 +1,1 @@
+//! hil crate: see ARCHITECTURE.md.

@@ -1,0 +1,1 @@
+//! plant crate: see ARCHITECTURE.md.

@@ -1,0 +1,9 @@
+//! One file per subcommand; each exports `Args` (clap) and `run(Args) -> anyhow::Result<()>`.
+
+pub mod analyze_cms;
+pub mod analyze_om;
+pub mod analyze_pilot;
+pub mod bench_mpc;
+pub mod bench_plant;
+pub mod bench_rsi;
+pub mod run;

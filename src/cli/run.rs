@@ -1,0 +1,8 @@
+//! `cuebench run` (not built yet).
+
+#[derive(clap::Args)]
+pub struct Args {}
+
+pub fn run(_args: Args) -> anyhow::Result<()> {
+    anyhow::bail!("`run` is not built yet")
+}

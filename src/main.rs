@@ -1,0 +1,67 @@
+//! `cuebench`: the command-line entry point. It only parses arguments and dispatches to
+//! `cli::*`; each subcommand lives in its own file there.
+
+use clap::{Parser, Subcommand};
+
+mod cli;
+
+/// Hardware-in-the-loop bench for model predictive motion cueing on an 8-axis serial-robot
+/// motion simulator (rail + six-axis robot + cabin axis).
+#[derive(Parser)]
+#[command(name = "cuebench", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// The main job: vehicle, MPMCA and emulated plant in closed loop; writes a run folder.
+    Run(cli::run::Args),
+    /// Inspect the models (pilot loops, oscillation model, CMS kinematics).
+    #[command(subcommand)]
+    Analyze(Analyze),
+    /// Benchmarks: medians and percentiles of the real-time parts.
+    #[command(subcommand)]
+    Bench(Bench),
+}
+
+#[derive(Subcommand)]
+enum Analyze {
+    /// Pilot-model loops: crossover, margins, stability, Bode plots (paper Fig. 9, 10, 12).
+    Pilot(cli::analyze_pilot::Args),
+    /// Oscillation model per axis (paper Table 2): poles, zeros, DC gain, discretisation.
+    Om(cli::analyze_om::Args),
+    /// CMS kinematics: head pose, y at rest, axis limits, output Jacobians at a pose.
+    Cms(cli::analyze_cms::Args),
+}
+
+#[derive(Subcommand)]
+enum Bench {
+    /// MPMCA cycle time: structured solver and Clarabel on the same QPs.
+    Mpc(cli::bench_mpc::Args),
+    /// Plant emulator: real-time factor and µs per physics step.
+    Plant(cli::bench_plant::Args),
+    /// RSI and reference-channel encode/decode time.
+    Rsi(cli::bench_rsi::Args),
+}
+
+fn main() -> std::process::ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(a) => cli::run::run(a),
+        Command::Analyze(Analyze::Pilot(a)) => cli::analyze_pilot::run(a),
+        Command::Analyze(Analyze::Om(a)) => cli::analyze_om::run(a),
+        Command::Analyze(Analyze::Cms(a)) => cli::analyze_cms::run(a),
+        Command::Bench(Bench::Mpc(a)) => cli::bench_mpc::run(a),
+        Command::Bench(Bench::Plant(a)) => cli::bench_plant::run(a),
+        Command::Bench(Bench::Rsi(a)) => cli::bench_rsi::run(a),
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
