@@ -1,1 +1,2 @@
 //! models crate: see ARCHITECTURE.md.
+pub mod cms;
