@@ -228,6 +228,30 @@ impl Checker<'_> {
     }
 }
 
+/// Indices of the eight axis joints in `joints`, checking that each exists with the right type.
+fn axis_joint_indices(joints: &[ModelJoint], file: &str) -> Result<[usize; N_AXES], CmsError> {
+    let mut axis_joints = [0usize; N_AXES];
+    for (axis, name) in AXIS_JOINT_NAMES.iter().enumerate() {
+        let k =
+            joints
+                .iter()
+                .position(|j| j.name == *name)
+                .ok_or_else(|| CmsError::MissingJoint {
+                    file: file.to_string(),
+                    joint: name.to_string(),
+                    axis,
+                })?;
+        expected_kind(axis, joints[k].kind).map_err(|expected| CmsError::WrongJointType {
+            file: file.to_string(),
+            joint: name.to_string(),
+            found: format!("{:?}", joints[k].kind).to_lowercase(),
+            expected: expected.into(),
+        })?;
+        axis_joints[axis] = k;
+    }
+    Ok(axis_joints)
+}
+
 /// Parses and validates URDF text; `file` names the source in errors.
 pub(crate) fn load_model(urdf: &str, file: &str) -> Result<CmsModel, CmsError> {
     let chain_err = |message: String| CmsError::Chain {
@@ -272,6 +296,8 @@ pub(crate) fn load_model(urdf: &str, file: &str) -> Result<CmsModel, CmsError> {
             )));
         }
     }
+    // Report missing or mistyped axes before any structural consequence of them.
+    axis_joint_indices(&joints_unsorted, file)?;
     let roots: Vec<usize> = (0..links.len())
         .filter(|&l| !joints_unsorted.iter().any(|j| j.child == l))
         .collect();
@@ -324,26 +350,7 @@ pub(crate) fn load_model(urdf: &str, file: &str) -> Result<CmsModel, CmsError> {
         context: "the cabin body".into(),
     })?;
 
-    // Axis joints: exist, right type.
-    let mut axis_joints = [0usize; N_AXES];
-    for (axis, name) in AXIS_JOINT_NAMES.iter().enumerate() {
-        let k =
-            joints
-                .iter()
-                .position(|j| j.name == *name)
-                .ok_or_else(|| CmsError::MissingJoint {
-                    file: file.to_string(),
-                    joint: name.to_string(),
-                    axis,
-                })?;
-        expected_kind(axis, joints[k].kind).map_err(|expected| CmsError::WrongJointType {
-            file: file.to_string(),
-            joint: name.to_string(),
-            found: format!("{:?}", joints[k].kind).to_lowercase(),
-            expected: expected.into(),
-        })?;
-        axis_joints[axis] = k;
-    }
+    let axis_joints = axis_joint_indices(&joints, file)?;
     // Every movable joint must be one of the axes.
     if let Some(j) = joints
         .iter()
