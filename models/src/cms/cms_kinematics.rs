@@ -24,6 +24,12 @@ pub const DEFAULT_LIMITS: &str = include_str!("../../../fixtures/cms_limits.toml
 /// [rail 4.45 m, A1..A6 = −1.15, −1.44, 1.42, 1.51, 0.30, −1.51 rad, cabin 1.55 rad].
 pub const NEUTRAL_POSE: [f64; N_AXES] = [4.45, -1.15, -1.44, 1.42, 1.51, 0.30, -1.51, 1.55];
 
+// The contract (CMS_API.md): Cms is Clone + Debug + Send + Sync.
+const _: fn() = || {
+    fn contract<T: Clone + std::fmt::Debug + Send + Sync>() {}
+    contract::<Cms>();
+};
+
 /// The CMS kinematic model. Frames per DESIGN.md section 3: W world (x along the rail, z down),
 /// H head (x forward, y right, z down); q = [rail (m), A1..A6 (rad), cabin (rad)].
 #[derive(Debug, Clone)]

@@ -29,9 +29,9 @@ pub struct PositionViolation {
     pub axis: usize,
     /// The offending value.
     pub value: f64,
-    /// The bounds it violates.
+    /// Lower position bound of that axis.
     pub min: f64,
-    /// The bounds it violates.
+    /// Upper position bound of that axis.
     pub max: f64,
 }
 
