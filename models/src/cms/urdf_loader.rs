@@ -198,6 +198,16 @@ impl Checker<'_> {
                 effort: self.finite(&element, "limit effort", joint.limit.effort)?,
             }),
             JointKind::Revolute | JointKind::Prismatic => {
+                let l = &joint.limit;
+                // urdf-rs fills an absent <limit> with zeros.
+                if l.lower == 0.0 && l.upper == 0.0 && l.velocity == 0.0 {
+                    return Err(CmsError::Chain {
+                        file: self.file.to_string(),
+                        message: format!(
+                            "{element} has no <limit> (lower, upper and velocity are required)"
+                        ),
+                    });
+                }
                 let lower = self.finite(&element, "limit lower", joint.limit.lower)?;
                 let upper = self.finite(&element, "limit upper", joint.limit.upper)?;
                 if lower >= upper {

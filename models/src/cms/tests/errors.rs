@@ -86,6 +86,16 @@ fn reversed_limits_are_named() {
 }
 
 #[test]
+fn missing_limit_is_named() {
+    let urdf = edited(
+        "<limit lower=\"-0.7540\" upper=\"1.5415\" velocity=\"1.1802\" effort=\"40000\"/>",
+        "",
+    );
+    let err = load(&urdf).expect_err("A3 without <limit>");
+    assert_message(&err, FILE, &["joint `joint_a3`", "<limit>"]);
+}
+
+#[test]
 fn non_finite_numbers_are_named() {
     let urdf = edited(
         "<origin xyz=\"1.025 0 0\" rpy=\"0 0 0\"/>",
