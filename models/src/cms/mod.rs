@@ -2,6 +2,8 @@
 //! cabin, forward kinematics of the head frame, the output function y = [f; ω] of eq. (6) and
 //! its exact Jacobians, and the axis limits.
 
+#![warn(missing_docs)]
+
 mod chain;
 mod cms_kinematics;
 mod error;

@@ -80,14 +80,30 @@ pub struct ModelJoint {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum CollisionGeometry {
     /// Box centred on the frame origin with full side lengths `size` (m).
-    Box { size: Vector3<f64> },
+    Box {
+        /// Full side lengths along the shape frame's x, y, z (m).
+        size: Vector3<f64>,
+    },
     /// Cylinder centred on the origin, axis along the frame's **z** (URDF; parry's cylinder is
     /// along y, so rotate), radius and full length in m.
-    Cylinder { radius: f64, length: f64 },
+    Cylinder {
+        /// Radius (m).
+        radius: f64,
+        /// Full length along z (m).
+        length: f64,
+    },
     /// Capsule centred on the origin, axis along z, `length` between the sphere centres (m).
-    Capsule { radius: f64, length: f64 },
+    Capsule {
+        /// Radius (m).
+        radius: f64,
+        /// Distance between the two sphere centres, along z (m).
+        length: f64,
+    },
     /// Sphere centred on the origin (m).
-    Sphere { radius: f64 },
+    Sphere {
+        /// Radius (m).
+        radius: f64,
+    },
 }
 
 /// One collision element of a link.
