@@ -1,1 +1,4 @@
-//! models crate: see ARCHITECTURE.md.
+//! models crate: pure-math models of cuebench (LTI toolkit, R44 hover helicopter, pilot model,
+//! oscillation model, EDP, washout filters). No I/O, no clocks: see ARCHITECTURE.md.
+
+pub mod lti;
