@@ -1,4 +1,9 @@
 //! models crate: pure-math models of cuebench (LTI toolkit, R44 hover helicopter, pilot model,
 //! oscillation model, EDP, washout filters). No I/O, no clocks: see ARCHITECTURE.md.
 
+pub mod helicopter;
 pub mod lti;
+
+pub mod edp;
+pub mod oscillation;
+pub mod washout_filters;

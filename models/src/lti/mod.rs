@@ -27,7 +27,7 @@ pub use margins::{margins, LoopMargins, MarginSettings};
 pub use matrix_exponential::expm;
 pub use nyquist::{nyquist_closed_loop_rhp_poles, NyquistSettings};
 pub use polynomial::Polynomial;
-pub use state_space::StateSpace;
+pub use state_space::{canonical_output_row, StateSpace};
 pub use transfer_function::TransferFunction;
 
 /// Complex numbers as used throughout (re-exported from nalgebra / num-complex).
