@@ -6,4 +6,5 @@ pub mod lti;
 
 pub mod edp;
 pub mod oscillation;
+pub mod pilot;
 pub mod washout_filters;

@@ -1,0 +1,19 @@
+//! The pilot model of paper section 5.2.2 (Table 4, with the K_ue/K_ve reading of DESIGN.md §4):
+//! four independent loops (height, heading, pitch/longitudinal, roll/lateral), pure time delays,
+//! neuromuscular dynamics (19), and the attitude feedforward (26) realised together with the
+//! velocity outer loop so every block is proper.
+
+mod elements;
+mod loop_analysis;
+mod model;
+mod parameters;
+
+pub use elements::{
+    attitude_feedback, feedforward, feedforward_with_outer_loop, neuromuscular, position_feedback,
+    velocity_feedback,
+};
+pub use loop_analysis::{LoopAnalysis, LoopAnalysisSettings, PilotLoop};
+pub use model::{PilotModel, PilotSettings, PilotState};
+pub use parameters::{
+    AttitudeLoopParameters, NeuromuscularParameters, PilotParameters, PositionLoopParameters,
+};
