@@ -4,6 +4,7 @@
 use clap::{Parser, Subcommand};
 
 mod cli;
+mod plot;
 
 /// Hardware-in-the-loop bench for model predictive motion cueing on an 8-axis serial-robot
 /// motion simulator (rail + six-axis robot + cabin axis).

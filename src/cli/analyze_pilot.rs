@@ -1,8 +1,171 @@
-//! `cuebench analyze pilot` (not built yet).
+//! `cuebench analyze pilot`: crossover, margins and closed-loop stability of every pilot-model
+//! loop (paper section 5.2.2, Table 4), and Bode plots like the paper's Fig. 9, 10 and 12.
+
+use crate::plot::{self, BodeCurve};
+use anyhow::Context;
+use models::lti::{bode, log_space, Complex, LtiError};
+use models::pilot::{LoopAnalysis, LoopAnalysisSettings, PilotLoop, PilotParameters};
+use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Print the analysis as JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Folder for the Bode plots (created); default a new runs/analyze-pilot-<UTC time>/.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
 
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`analyze pilot` is not built yet")
+#[derive(serde::Serialize)]
+struct Report<'a> {
+    loops: &'a [LoopAnalysis],
+    plots: Vec<String>,
+    note: &'static str,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let params = PilotParameters::default();
+    let settings = LoopAnalysisSettings::default();
+    let loops: Vec<LoopAnalysis> = PilotLoop::ALL
+        .iter()
+        .map(|l| l.analyse(&params, &settings))
+        .collect::<Result<_, _>>()
+        .context("analysing the pilot loops")?;
+    let out = args
+        .out
+        .unwrap_or_else(|| PathBuf::from("runs").join(format!("analyze-pilot-{}", utc_stamp())));
+    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    let plots = write_plots(&params, &out)?;
+    if args.json {
+        let report = Report {
+            loops: &loops,
+            plots: plots.iter().map(|p| p.display().to_string()).collect(),
+            note: "open loop pilot × helicopter, exact delays; crossover = last 0 dB crossing; \
+                   gain margin at the phase crossing nearest 0 dB (< 1: a gain reduction \
+                   destabilises); stability by the Nyquist criterion",
+        };
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        print_table(&loops);
+        for p in &plots {
+            println!("wrote {}", p.display());
+        }
+    }
+    Ok(())
+}
+
+fn print_table(loops: &[LoopAnalysis]) {
+    let opt =
+        |v: Option<f64>, digits: usize| v.map_or("—".to_string(), |x| format!("{x:.digits$}"));
+    println!(
+        "{:<20} {:>12} {:>10} {:>12} {:>9} {:>9} {:>8}",
+        "loop", "ωc [rad/s]", "PM [deg]", "ω180 [rad/s]", "GM [-]", "GM [dB]", "stable"
+    );
+    for a in loops {
+        let m = &a.margins;
+        println!(
+            "{:<20} {:>12} {:>10} {:>12} {:>9} {:>9} {:>8}",
+            a.name,
+            opt(m.crossover_rad_s, 4),
+            opt(m.phase_margin_deg, 2),
+            opt(m.phase_crossover_rad_s, 4),
+            opt(m.gain_margin, 3),
+            opt(m.gain_margin_db, 2),
+            if a.closed_loop_stable { "yes" } else { "NO" }
+        );
+    }
+}
+
+/// One curve of `f(jω)` over the plot grid.
+fn curve(
+    name: &str,
+    omegas: &[f64],
+    f: impl Fn(Complex) -> Result<Complex, LtiError>,
+) -> anyhow::Result<BodeCurve> {
+    f(Complex::new(0.0, 1.0)).with_context(|| format!("evaluating {name}"))?;
+    let points = bode(
+        &|w| f(Complex::new(0.0, w)).unwrap_or(Complex::new(f64::NAN, 0.0)),
+        omegas,
+    );
+    Ok(BodeCurve::new(name, points))
+}
+
+/// Pilot Y, helicopter H and open loop Y·H for each loop (inner and outer together for the
+/// attitude channels, like Fig. 12).
+fn write_plots(params: &PilotParameters, out: &Path) -> anyhow::Result<Vec<PathBuf>> {
+    let omegas = log_space(0.01, 100.0, 400);
+    let loop_curves = |l: PilotLoop, label: &str| -> anyhow::Result<Vec<BodeCurve>> {
+        Ok(vec![
+            curve(&format!("pilot Y ({label})"), &omegas, |s| {
+                l.pilot(params, s)
+            })?,
+            curve(&format!("helicopter H ({label})"), &omegas, |s| {
+                l.plant(params, s)
+            })?,
+            curve(&format!("open loop Y·H ({label})"), &omegas, |s| {
+                l.open_loop(params, s)
+            })?,
+        ])
+    };
+    let figures: [(&str, &str, Vec<BodeCurve>); 4] = [
+        (
+            "height.png",
+            "Height loop (Fig. 9): collective → h",
+            loop_curves(PilotLoop::Height, "h")?,
+        ),
+        (
+            "heading.png",
+            "Heading loop (Fig. 10): pedals → ψ",
+            loop_curves(PilotLoop::Heading, "ψ")?,
+        ),
+        (
+            "longitudinal.png",
+            "Longitudinal loops (Fig. 12): inner θ, outer u",
+            [
+                loop_curves(PilotLoop::PitchInner, "θ")?,
+                loop_curves(PilotLoop::LongitudinalOuter, "u")?,
+            ]
+            .concat(),
+        ),
+        (
+            "lateral.png",
+            "Lateral loops: inner φ, outer v (stand-in)",
+            [
+                loop_curves(PilotLoop::RollInner, "φ")?,
+                loop_curves(PilotLoop::LateralOuter, "v")?,
+            ]
+            .concat(),
+        ),
+    ];
+    let mut written = Vec::new();
+    for (file, title, curves) in figures {
+        let path = out.join(file);
+        plot::bode(&path, title, &curves, &[])?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// UTC time as `YYYYMMDDTHHMMSSZ` (civil-from-days, H. Hinnant's algorithm).
+fn utc_stamp() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs()) as i64;
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}{month:02}{day:02}T{:02}{:02}{:02}Z",
+        rem / 3600,
+        (rem / 60) % 60,
+        rem % 60
+    )
 }
