@@ -3,8 +3,12 @@
 
 use crate::plot::{self, BodeCurve};
 use anyhow::Context;
+use models::helicopter::{default_model, HelicopterStepper, HelicopterStepperSettings};
 use models::lti::{bode, log_space, Complex, LtiError};
-use models::pilot::{LoopAnalysis, LoopAnalysisSettings, PilotLoop, PilotParameters};
+use models::pilot::{
+    closed_loop_spectrum, ClosedLoopSpectrum, LoopAnalysis, LoopAnalysisSettings, PilotLoop,
+    PilotModel, PilotParameters, PilotSettings,
+};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
@@ -20,6 +24,8 @@ pub struct Args {
 #[derive(serde::Serialize)]
 struct Report<'a> {
     loops: &'a [LoopAnalysis],
+    /// The simulated closed loop (default helicopter fixture + pilot, 6 ms).
+    discrete_closed_loop: &'a ClosedLoopSpectrum,
     plots: Vec<String>,
     note: &'static str,
 }
@@ -32,6 +38,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .map(|l| l.analyse(&params, &settings))
         .collect::<Result<_, _>>()
         .context("analysing the pilot loops")?;
+    let model = default_model()?;
+    let heli = HelicopterStepper::new(&model, &HelicopterStepperSettings::default())?;
+    let pilot = PilotModel::new(&params, &PilotSettings::default())?;
+    let spectrum = closed_loop_spectrum(&pilot, &heli).context("closed-loop eigenvalues")?;
     let out = args
         .out
         .unwrap_or_else(|| PathBuf::from("runs").join(format!("analyze-pilot-{}", utc_stamp())));
@@ -40,6 +50,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if args.json {
         let report = Report {
             loops: &loops,
+            discrete_closed_loop: &spectrum,
             plots: plots.iter().map(|p| p.display().to_string()).collect(),
             note: "open loop pilot × helicopter, exact delays; crossover = last 0 dB crossing; \
                    gain margin at the phase crossing nearest 0 dB (< 1: a gain reduction \
@@ -48,6 +59,25 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         print_table(&loops);
+        let free: Vec<&str> = spectrum
+            .free_integrator_states
+            .iter()
+            .map(|&i| model.state_names()[i].as_str())
+            .collect();
+        println!(
+            "simulated closed loop (helicopter fixture + pilot at {} s, {} states, free \
+             integrators {:?} left out): spectral radius {:.9}, slowest mode {:.1} s, {}",
+            spectrum.dt,
+            spectrum.states,
+            free,
+            spectrum.spectral_radius,
+            spectrum.slowest_time_constant_s,
+            if spectrum.is_stable() {
+                "stable"
+            } else {
+                "UNSTABLE"
+            }
+        );
         for p in &plots {
             println!("wrote {}", p.display());
         }

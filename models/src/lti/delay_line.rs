@@ -41,9 +41,20 @@ impl DelayLine {
         self.buffer.iter_mut().for_each(|v| *v = value);
     }
 
-    /// Stored samples, newest first (`x[k], x[k−1], …`).
+    /// Stored samples, newest first (`x[k], x[k−1], …`), `max_delay + 1` of them.
     pub fn history(&self) -> impl Iterator<Item = f64> + '_ {
         (0..self.buffer.len()).map(|j| self.delayed(j))
+    }
+
+    /// Overwrites the stored samples, newest first (the inverse of [`Self::history`]); missing
+    /// values become 0, extra values are ignored.
+    pub fn set_history(&mut self, newest_first: impl IntoIterator<Item = f64>) {
+        let n = self.buffer.len();
+        let mut it = newest_first.into_iter();
+        self.newest = 0;
+        for j in 0..n {
+            self.buffer[(n - j) % n] = it.next().unwrap_or(0.0);
+        }
     }
 }
 
@@ -66,5 +77,11 @@ mod tests {
             assert_eq!(line.delayed(7), expected, "k = {k}");
             assert_eq!(line.delayed(0), x);
         }
+        // history/set_history round-trip.
+        let h: Vec<f64> = line.history().collect();
+        let mut other = DelayLine::new(7);
+        other.set_history(h.iter().copied());
+        assert_eq!(other.history().collect::<Vec<_>>(), h);
+        assert_eq!(other.delayed(3), line.delayed(3));
     }
 }

@@ -34,6 +34,29 @@ pub struct DelayedSisoState {
     scratch: DVector<f64>,
 }
 
+impl DelayedSisoState {
+    /// Number of values in [`Self::write_flat`]: plant states plus stored inputs.
+    pub fn flat_len(&self) -> usize {
+        self.x.len() + self.inputs.max_delay() + 1
+    }
+
+    /// Appends the state as flat values (plant state, then inputs newest first).
+    pub fn write_flat(&self, out: &mut Vec<f64>) {
+        out.extend(self.x.iter().copied());
+        out.extend(self.inputs.history());
+    }
+
+    /// Reads the state back from flat values (the layout of [`Self::write_flat`]); returns the
+    /// number of values consumed. Panics if `values` is shorter than [`Self::flat_len`].
+    pub fn read_flat(&mut self, values: &[f64]) -> usize {
+        let n = self.x.len();
+        let len = self.flat_len();
+        self.x.copy_from_slice(&values[..n]);
+        self.inputs.set_history(values[n..len].iter().copied());
+        len
+    }
+}
+
 impl DelayedSiso {
     /// Discretise `tf` (its delay included) at `dt` s. Errors if the rational part is improper.
     pub fn new(tf: &TransferFunction, dt: f64) -> Result<Self, LtiError> {

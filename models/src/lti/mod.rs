@@ -26,7 +26,7 @@ pub use frequency_response::{bode, log_space, BodePoint};
 pub use margins::{margins, LoopMargins, MarginSettings};
 pub use matrix_exponential::expm;
 pub use nyquist::{nyquist_closed_loop_rhp_poles, NyquistSettings};
-pub use polynomial::Polynomial;
+pub use polynomial::{eigenvalues, Polynomial};
 pub use state_space::{canonical_output_row, StateSpace};
 pub use transfer_function::TransferFunction;
 

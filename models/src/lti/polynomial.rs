@@ -128,8 +128,9 @@ impl Polynomial {
     }
 }
 
-/// Complex eigenvalues of a real square matrix, with a convergence guard.
-pub(crate) fn eigenvalues(m: &DMatrix<f64>, what: &'static str) -> Result<Vec<Complex>, LtiError> {
+/// Complex eigenvalues of a real square matrix (real Schur form), with a convergence guard;
+/// `what` names the matrix in errors.
+pub fn eigenvalues(m: &DMatrix<f64>, what: &'static str) -> Result<Vec<Complex>, LtiError> {
     if m.nrows() == 0 {
         return Ok(Vec::new());
     }

@@ -3,11 +3,13 @@
 //! neuromuscular dynamics (19), and the attitude feedforward (26) realised together with the
 //! velocity outer loop so every block is proper.
 
+mod closed_loop;
 mod elements;
 mod loop_analysis;
 mod model;
 mod parameters;
 
+pub use closed_loop::{closed_loop_spectrum, ClosedLoopSpectrum};
 pub use elements::{
     attitude_feedback, feedforward, feedforward_with_outer_loop, neuromuscular, position_feedback,
     velocity_feedback,

@@ -58,6 +58,61 @@ struct AttitudeChannelState {
     feedforward: DelayedSisoState,
 }
 
+impl AttitudeChannelState {
+    fn parts(&self) -> [&DelayedSisoState; 3] {
+        [&self.velocity, &self.attitude, &self.feedforward]
+    }
+    fn parts_mut(&mut self) -> [&mut DelayedSisoState; 3] {
+        [
+            &mut self.velocity,
+            &mut self.attitude,
+            &mut self.feedforward,
+        ]
+    }
+}
+
+impl PilotState {
+    fn parts(&self) -> Vec<&DelayedSisoState> {
+        let mut v = vec![&self.height, &self.heading];
+        v.extend(self.longitudinal.parts());
+        v.extend(self.lateral.parts());
+        v
+    }
+
+    /// Number of values in the flat form (element states and delay-line contents).
+    pub fn flat_len(&self) -> usize {
+        self.parts().iter().map(|p| p.flat_len()).sum()
+    }
+
+    /// The whole state as one vector (for linear analysis of the closed loop; the layout is
+    /// internal but stable for a given [`PilotModel`]).
+    pub fn to_flat(&self) -> Vec<f64> {
+        let mut out = Vec::with_capacity(self.flat_len());
+        for p in self.parts() {
+            p.write_flat(&mut out);
+        }
+        out
+    }
+
+    /// Sets the whole state from [`Self::to_flat`]'s layout.
+    pub fn set_flat(&mut self, values: &[f64]) -> Result<(), LtiError> {
+        if values.len() != self.flat_len() {
+            return Err(LtiError::DimensionMismatch {
+                what: "pilot flat state",
+                expected: self.flat_len(),
+                found: values.len(),
+            });
+        }
+        let mut offset = 0;
+        let [a, b, c] = self.longitudinal.parts_mut();
+        let [d, e, f] = self.lateral.parts_mut();
+        for p in [&mut self.height, &mut self.heading, a, b, c, d, e, f] {
+            offset += p.read_flat(&values[offset..]);
+        }
+        Ok(())
+    }
+}
+
 impl AttitudeChannel {
     fn new(
         p: &AttitudeLoopParameters,
