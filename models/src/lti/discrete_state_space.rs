@@ -3,7 +3,7 @@
 
 use super::polynomial::eigenvalues;
 use super::{expm, Complex, LtiError, StateSpace, TransferFunction};
-use nalgebra::{DMatrix, DVector, DVectorView};
+use nalgebra::{DMatrix, DVector, DVectorView, DVectorViewMut};
 
 /// A discrete-time system `x[k+1] = A x[k] + B u[k]`, `y[k] = C x[k] + D u[k]` with sample time
 /// `dt` (s). The matrices live in a [`StateSpace`] so series/parallel/feedback apply unchanged.
@@ -112,13 +112,14 @@ impl DiscreteStateSpace {
         DiscreteState::zeros(self.system.n_states())
     }
 
-    /// Output `y[k] = C x[k] + D u[k]` into `y` (len p), without advancing.
+    /// Output `y[k] = C x[k] + D u[k]` into the first p entries of `y`, without advancing.
+    /// Allocation-free. Panics if `u` has fewer than m or `y` fewer than p entries.
     pub fn output(&self, state: &DiscreteState, u: &[f64], y: &mut [f64]) {
         let s = &self.system;
         let u = DVectorView::from_slice(u, s.n_inputs());
-        for (i, yi) in y.iter_mut().enumerate().take(s.n_outputs()) {
-            *yi = s.c().row(i).dot(&state.x.transpose()) + s.d().row(i).dot(&u.transpose());
-        }
+        let mut y = DVectorViewMut::from_slice(&mut y[..s.n_outputs()], s.n_outputs());
+        y.gemv(1.0, s.c(), &state.x, 0.0);
+        y.gemv(1.0, s.d(), &u, 1.0);
     }
 
     /// One step: writes `y[k] = C x[k] + D u[k]` into `y` and advances
