@@ -58,13 +58,58 @@ impl OnAxisTransferFunctions {
     }
 }
 
-/// `outer · inner` where outer's denominator is a first-order factor that is also inner's
-/// numerator (the (s+0.25) of (22)/(24)): the product with that factor removed exactly.
+/// `outer · inner`; when outer's denominator is proportional to inner's numerator (the (s+0.25)
+/// of (22)/(24)) that common factor is cancelled exactly, giving a minimal realisation.
 fn cancel_common_first_order(
     outer: &TransferFunction,
     inner: &TransferFunction,
 ) -> TransferFunction {
-    // outer = k_o N_o/(s+a), inner = k_i (s+a)/D_i  →  k_o k_i N_o / D_i.
-    let gain = outer.den().leading().recip() * inner.num().leading();
-    tf(outer.num().scale(gain), inner.den().clone())
+    let (d, n) = (outer.den(), inner.num());
+    let proportional = d.degree() == n.degree()
+        && (0..=d.degree()).all(|p| {
+            let (a, b) = (
+                d.coefficient(p) / d.leading(),
+                n.coefficient(p) / n.leading(),
+            );
+            (a - b).abs() <= 1e-12 * (1.0 + a.abs())
+        });
+    if proportional {
+        // outer = N_o/(k_d F), inner = k_n F/D_i  →  (k_n/k_d) N_o / D_i.
+        let gain = n.leading() / d.leading();
+        tf(outer.num().scale(gain), inner.den().clone())
+    } else {
+        outer.series(inner)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lti::Complex;
+
+    #[test]
+    fn cancelled_products_equal_the_plain_products() {
+        // The minimal forms must equal (22)·(24) and the lateral product at any s; and the
+        // cancellation must leave a 4th-order denominator.
+        let t = OnAxisTransferFunctions::default();
+        let pairs = [
+            (
+                t.forward_velocity_from_cyclic(),
+                t.forward_velocity_from_pitch.series(&t.pitch_from_cyclic),
+            ),
+            (
+                t.lateral_velocity_from_cyclic(),
+                t.lateral_velocity_from_roll.series(&t.roll_from_cyclic),
+            ),
+        ];
+        for (minimal, product) in pairs {
+            assert_eq!(minimal.den().degree(), 4);
+            for s in [Complex::new(0.3, 0.2), Complex::new(-1.0, 4.0)] {
+                let (a, b) = (minimal.eval(s), product.eval(s));
+                assert!((a - b).norm() < 1e-12 * b.norm());
+            }
+        }
+        // 2.448 = 0.72 · 3.4 (text of the doc comment).
+        assert!((t.forward_velocity_from_cyclic().num().leading() - 2.448).abs() < 1e-12);
+    }
 }

@@ -190,6 +190,33 @@ mod tests {
     }
 
     #[test]
+    fn zoh_matches_series_expanded_exponential() {
+        // Φ = Σ (A dt)^k / k!, Γ = Σ A^k dt^(k+1) / (k+1)! · B, summed to convergence (an
+        // independent computation of the ZOH integrals) for a 3-state, 2-input system.
+        let a = DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0, -6.0, -11.0, -6.0]);
+        let b = DMatrix::from_row_slice(3, 2, &[0.0, 1.0, 0.0, 0.5, 1.0, -2.0]);
+        let sys = StateSpace::new(
+            a.clone(),
+            b.clone(),
+            DMatrix::identity(3, 3),
+            DMatrix::zeros(3, 2),
+        )
+        .unwrap();
+        let dt = 0.05;
+        let d = zoh(&sys, dt).unwrap();
+        let mut phi = DMatrix::<f64>::identity(3, 3);
+        let mut gamma_sum = DMatrix::<f64>::identity(3, 3) * dt;
+        let mut term = DMatrix::<f64>::identity(3, 3);
+        for k in 1..40 {
+            term = &term * &a * (dt / k as f64); // (A dt)^k / k!
+            phi += &term;
+            gamma_sum += &term * (dt / (k + 1) as f64);
+        }
+        assert!((d.system().a() - &phi).amax() < 1e-14);
+        assert!((d.system().b() - gamma_sum * &b).amax() < 1e-14);
+    }
+
+    #[test]
     fn tustin_preserves_dc_gain_and_matches_at_low_frequency() {
         let g = TransferFunction::new(
             Polynomial::constant(4.0),

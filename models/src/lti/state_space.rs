@@ -212,13 +212,8 @@ impl StateSpace {
 
     /// `self + other` (same input and output dimensions).
     pub fn parallel(&self, other: &Self) -> Result<Self, LtiError> {
-        if self.n_inputs() != other.n_inputs() || self.n_outputs() != other.n_outputs() {
-            return Err(LtiError::DimensionMismatch {
-                what: "parallel: inputs/outputs",
-                expected: self.n_inputs() * 1000 + self.n_outputs(),
-                found: other.n_inputs() * 1000 + other.n_outputs(),
-            });
-        }
+        check_equal("parallel: inputs", self.n_inputs(), other.n_inputs())?;
+        check_equal("parallel: outputs", self.n_outputs(), other.n_outputs())?;
         let (n1, n2) = (self.n_states(), other.n_states());
         let a = block_diagonal(&self.a, &other.a);
         let mut b = DMatrix::zeros(n1 + n2, self.n_inputs());
@@ -237,13 +232,16 @@ impl StateSpace {
     /// cannot be solved (`I + D₁D₂` singular).
     pub fn feedback(&self, feedback: &Self) -> Result<Self, LtiError> {
         let (p, m) = (self.n_outputs(), self.n_inputs());
-        if feedback.n_inputs() != p || feedback.n_outputs() != m {
-            return Err(LtiError::DimensionMismatch {
-                what: "feedback: the feedback path must map outputs to inputs",
-                expected: p * 1000 + m,
-                found: feedback.n_inputs() * 1000 + feedback.n_outputs(),
-            });
-        }
+        check_equal(
+            "feedback: feedback-path inputs vs forward outputs",
+            p,
+            feedback.n_inputs(),
+        )?;
+        check_equal(
+            "feedback: feedback-path outputs vs forward inputs",
+            m,
+            feedback.n_outputs(),
+        )?;
         let (n1, n2) = (self.n_states(), feedback.n_states());
         let q = (DMatrix::identity(p, p) + &self.d * &feedback.d)
             .try_inverse()
@@ -279,6 +277,18 @@ impl StateSpace {
     /// True when every eigenvalue of A has a negative real part.
     pub fn is_stable(&self) -> Result<bool, LtiError> {
         Ok(self.poles()?.iter().all(|p| p.re < 0.0))
+    }
+}
+
+fn check_equal(what: &'static str, expected: usize, found: usize) -> Result<(), LtiError> {
+    if expected == found {
+        Ok(())
+    } else {
+        Err(LtiError::DimensionMismatch {
+            what,
+            expected,
+            found,
+        })
     }
 }
 

@@ -79,6 +79,13 @@ impl AttitudeParts<'_> {
     }
 }
 
+fn not_attitude() -> LtiError {
+    LtiError::InvalidParameter {
+        name: "loop",
+        reason: "not an attitude loop".to_string(),
+    }
+}
+
 impl PilotLoop {
     /// Every loop, in report order.
     pub const ALL: [PilotLoop; 6] = [
@@ -128,7 +135,7 @@ impl PilotLoop {
             PilotLoop::Heading => Ok(position_feedback(&params.heading, nms)?.eval(s)),
             PilotLoop::PitchInner | PilotLoop::RollInner => self
                 .attitude(params)
-                .ok_or(LtiError::Singular("loop"))?
+                .ok_or_else(not_attitude)?
                 .inner_pilot(s),
             PilotLoop::LongitudinalOuter => Ok(velocity_feedback(&params.longitudinal)?.eval(s)),
             PilotLoop::LateralOuter => Ok(velocity_feedback(&params.lateral)?.eval(s)),
@@ -146,7 +153,7 @@ impl PilotLoop {
             PilotLoop::RollInner => Ok(t.roll_from_cyclic.eval(s)),
             PilotLoop::LongitudinalOuter | PilotLoop::LateralOuter => self
                 .attitude(params)
-                .ok_or(LtiError::Singular("loop"))?
+                .ok_or_else(not_attitude)?
                 .outer_plant(s),
         }
     }
