@@ -1,6 +1,8 @@
 //! models crate: pure-math models of cuebench (LTI toolkit, R44 hover helicopter, pilot model,
 //! oscillation model, EDP, washout filters). No I/O, no clocks: see ARCHITECTURE.md.
 
+#![warn(missing_docs)]
+
 pub mod helicopter;
 pub mod lti;
 
