@@ -5,6 +5,7 @@
 //!
 //! Knows neither the controller nor the plant.
 
+pub mod reference;
 pub mod rsi;
 pub mod session_peer;
 pub mod transmit;
