@@ -138,6 +138,11 @@ impl ReferenceReceiver {
             .is_some_and(|r| r.time >= time - self.settings.time_tolerance)
     }
 
+    /// Whether a pull waits for its answer.
+    pub fn pull_pending(&self) -> bool {
+        self.pull.is_some()
+    }
+
     /// Ask the vehicle for the reference at time `time` (s). No-op if the latest already covers
     /// it or no vehicle is known yet.
     pub fn pull(&mut self, now: Duration, time: f64) {

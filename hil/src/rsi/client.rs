@@ -22,6 +22,8 @@ use std::time::Duration;
 const EVENT_CAPACITY: usize = 64;
 
 /// Events of [`RsiClient`].
+// Events stay unboxed: boxing would allocate every cycle.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ClientEvent {
     /// A new plant state (IPOC newer than any before). Reply with [`RsiClient::reply`].

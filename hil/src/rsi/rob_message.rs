@@ -192,11 +192,11 @@ impl RobMessage {
             espos = eipos;
         }
         let s = &mut msg.state;
-        for k in 0..6 {
-            s.cartesian_actual[k] = if k < 3 {
-                rist[k] / 1000.0
+        for (k, (out, wire)) in s.cartesian_actual.iter_mut().zip(rist).enumerate() {
+            *out = if k < 3 {
+                wire / 1000.0
             } else {
-                rist[k].to_radians()
+                wire.to_radians()
             };
         }
         for (k, &(axis, _)) in ROBOT_AXES.iter().enumerate() {

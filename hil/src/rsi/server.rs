@@ -285,7 +285,8 @@ impl RsiServer {
                 let newest_sent = self.pending.map_or(self.last_resolved_ipoc, |p| p.ipoc);
                 let known = msg.ipoc <= newest_sent
                     && msg.ipoc >= self.settings.ipoc_origin
-                    && (msg.ipoc - self.settings.ipoc_origin) % self.settings.cycle_ms() == 0;
+                    && (msg.ipoc - self.settings.ipoc_origin)
+                        .is_multiple_of(self.settings.cycle_ms());
                 if known {
                     self.stats.stale += 1;
                 } else {

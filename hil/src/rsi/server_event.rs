@@ -34,6 +34,8 @@ pub struct CycleOutcome {
 }
 
 /// Events of [`super::RsiServer`], taken with `poll_event`.
+// Events stay unboxed: boxing would allocate every cycle.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ServerEvent {
     /// A client bound the session.

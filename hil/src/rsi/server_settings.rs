@@ -58,7 +58,7 @@ impl ServerSettings {
     /// Check the settings; the server refuses invalid ones.
     pub fn validate(&self) -> Result<(), SettingsError> {
         let ns = self.cycle.as_nanos();
-        if ns == 0 || ns % 1_000_000 != 0 {
+        if ns == 0 || !ns.is_multiple_of(1_000_000) {
             return Err(SettingsError::Cycle);
         }
         if self.late_limit == 0 {

@@ -32,6 +32,8 @@ impl<'a> StartTag<'a> {
 }
 
 /// A scanner event.
+// Unboxed: the scanner must not allocate.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum XmlEvent<'a> {
     /// `<name a="v">` or `<name a="v"/>` (an empty element is followed by its `End`).

@@ -1,0 +1,5 @@
+//! Per-cycle recordings.
+
+pub mod csv_recorder;
+
+pub use csv_recorder::{Column, CsvRecorder, RecorderSettings};

@@ -1,0 +1,26 @@
+//! How the plant paces its cycles.
+
+use std::time::Duration;
+
+/// The two clocks of the bench (DESIGN.md section 2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Pacing {
+    /// The plant waits for each reply before stepping: as fast as the nodes go, and
+    /// bit-reproducible. `reply_timeout` only guards against a dead peer (it replaces the
+    /// server's `reply_deadline`).
+    Lockstep {
+        /// Longest wait for one reply. Typical 2 s.
+        reply_timeout: Duration,
+    },
+    /// Cycles start every `ServerSettings::cycle` on the clock; a reply after
+    /// `ServerSettings::reply_deadline` is late.
+    RealTime,
+}
+
+impl Default for Pacing {
+    fn default() -> Self {
+        Pacing::Lockstep {
+            reply_timeout: Duration::from_secs(2),
+        }
+    }
+}
