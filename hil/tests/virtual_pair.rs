@@ -208,3 +208,114 @@ fn lockstep_on_the_virtual_clock_is_bit_reproducible_and_never_late() {
     assert_eq!(a.server.fresh, 2000);
     assert!(a.elapsed > Duration::from_secs(2000 * 4 / 1000));
 }
+
+fn frozen_controller(late_limit: u32) -> PairSettings {
+    // The controller's process stalls from 1.0 s to 1.1 s: states due meanwhile wait in its
+    // socket buffer. With 1 ms latency, states of cycles 84..=91 (sent at 1.008 … 1.092 s)
+    // arrive at 1.1 s; only the newest (91) is answered, at 1.101 s, before its deadline
+    // 1.104 s. So cycles 84..=90 are late: 7 in a row.
+    PairSettings {
+        server: ServerSettings {
+            late_limit,
+            ..ServerSettings::default()
+        },
+        to_controller: Impairments {
+            latency: ms(1),
+            receiver_stalls: vec![(ms(1000), ms(1100))],
+            ..Impairments::default()
+        },
+        to_plant: Impairments {
+            latency: ms(1),
+            ..Impairments::default()
+        },
+        max_cycles: 200,
+        ..PairSettings::default()
+    }
+}
+
+#[test]
+fn a_100ms_controller_freeze_costs_seven_cycles_and_stops_only_below_that_limit() {
+    let (r, plant) = run(frozen_controller(10), &mut DummyController::default());
+    assert_eq!(r.server.late, 7);
+    assert_eq!(r.stop, None);
+    assert!(!plant.stopping);
+    assert!((84..=90).all(|k| !r.outcomes[k].fresh));
+    assert!(r.outcomes[91].fresh);
+    assert_eq!(r.client.unanswered, 7);
+
+    let (r, plant) = run(frozen_controller(5), &mut DummyController::default());
+    // The 5th consecutive late cycle is 84 + 4.
+    assert_eq!(
+        r.stop,
+        Some((88, StopReason::LateReplies { consecutive: 5 }))
+    );
+    assert!(plant.stopping);
+}
+
+/// A controller whose corrections turn NaN after `after` states.
+struct NanController {
+    after: u64,
+    states: u64,
+}
+
+impl hil::MotionClient for NanController {
+    fn on_state(
+        &mut self,
+        _m: &hil::rsi::RobMessage,
+        _r: Option<&hil::reference::Reference>,
+    ) -> Option<Correction> {
+        self.states += 1;
+        let v = if self.states > self.after {
+            f64::NAN
+        } else {
+            0.001
+        };
+        Some(Correction {
+            position: [v; 8],
+            ..Correction::default()
+        })
+    }
+}
+
+#[test]
+fn a_controller_producing_nan_is_never_put_on_the_wire_and_the_plant_stops() {
+    let settings = PairSettings {
+        max_cycles: 100,
+        ..PairSettings::default()
+    };
+    let mut plant = DummyPlant::new(100);
+    let mut c = NanController {
+        after: 20,
+        states: 0,
+    };
+    let r = MotionPair::new(settings).run(&mut plant, &mut c).unwrap();
+    // The encoder refuses NaN, so no reply leaves: cycles 20..=24 late → stop at 24.
+    assert_eq!(
+        r.stop,
+        Some((24, StopReason::LateReplies { consecutive: 5 }))
+    );
+    assert_eq!(r.server_decode_errors.total(), 0);
+    // The held correction stays the last finite one.
+    assert_eq!(r.outcomes[99].correction.unwrap().position, [0.001; 8]);
+}
+
+#[test]
+fn the_pair_feeds_the_reference_of_each_cycle_time_from_a_vehicle() {
+    let settings = PairSettings {
+        max_cycles: 500,
+        ..PairSettings::default()
+    };
+    let mut plant = DummyPlant::new(500);
+    let mut c = DummyController::default();
+    let mut v = hil::sim::DummyVehicle::new(ms(6), 1_000_000, 409);
+    let r = MotionPair::new(settings)
+        .run_with_reference(&mut plant, &mut c, &mut v)
+        .unwrap();
+    assert_eq!(r.server.fresh, 500);
+    // State k is at t = 12k ms: Σ_{k=0}^{499} 0.012 k = 0.012 × 499 × 500 / 2 = 1497 s.
+    assert!(
+        (c.reference_time_sum - 1497.0).abs() < 1e-9,
+        "{}",
+        c.reference_time_sum
+    );
+}

@@ -120,6 +120,11 @@ impl RsiClient {
         self.peer.address()
     }
 
+    /// IPOC of the newest state not yet answered.
+    pub fn pending_ipoc(&self) -> Option<u64> {
+        self.pending_ipoc
+    }
+
     /// Start saying hello (`<Sen>` with IPOC 0 and zero corrections) to the configured peer,
     /// repeated every `hello_interval` until the first state arrives. Does nothing without a
     /// configured peer.

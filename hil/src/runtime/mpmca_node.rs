@@ -71,6 +71,8 @@ pub struct MpmcaReport {
     pub reference_decode_errors: ReferenceDecodeCounters,
     /// Pull mode: cycles that went ahead without the reference they waited for.
     pub reference_timeouts: u64,
+    /// Corrections the controller returned that do not encode (NaN, out of range); not sent.
+    pub invalid_corrections: u64,
 }
 
 /// A bound MPMCA node.
@@ -118,33 +120,52 @@ impl MpmcaNode {
         let mut client = RsiClient::new(self.settings.client);
         let mut first_ipoc: Option<u64> = None;
         let mut reference_timeouts = 0;
+        let mut invalid_corrections = 0;
         client.connect(clock.now());
-        'session: loop {
+        let mut lost = false;
+        loop {
             if let Some(t) = client.poll_transmit() {
                 self.motion.send(&t)?;
             }
+            // Answer only the newest state: after a stall, older queued states are skipped
+            // (counted in `ClientStats::unanswered`).
+            let mut newest = None;
             while let Some(e) = client.poll_event() {
                 match e {
-                    ClientEvent::State(m) => {
-                        let first = *first_ipoc.get_or_insert(m.ipoc);
-                        let time = m.ipoc.saturating_sub(first) as f64 / 1000.0;
-                        if !self.update_reference(&clock, time)? {
-                            reference_timeouts += 1;
-                        }
-                        let reference = self.reference.as_ref().and_then(|(_, r, _)| r.latest());
-                        if let Some(c) = controller.on_state(&m, reference) {
-                            client.reply(clock.now(), &c)?;
-                            if let Some(t) = client.poll_transmit() {
-                                self.motion.send(&t)?;
-                            }
-                        }
-                    }
-                    ClientEvent::SessionLost => break 'session,
+                    ClientEvent::State(m) => newest = Some(m),
+                    ClientEvent::SessionLost => lost = true,
                 }
+            }
+            if let Some(m) = newest {
+                let first = *first_ipoc.get_or_insert(m.ipoc);
+                let time = m.ipoc.saturating_sub(first) as f64 / 1000.0;
+                if !self.update_reference(&clock, time)? {
+                    reference_timeouts += 1;
+                }
+                let reference = self.reference.as_ref().and_then(|(_, r, _)| r.latest());
+                if let Some(c) = controller.on_state(&m, reference) {
+                    // A correction that does not encode (NaN, |x| > 1e9 wire units) is not
+                    // sent: the plant counts the cycle late and stops after its limit, as for
+                    // a silent controller.
+                    if client.reply(clock.now(), &c).is_err() {
+                        invalid_corrections += 1;
+                    }
+                    if let Some(t) = client.poll_transmit() {
+                        self.motion.send(&t)?;
+                    }
+                }
+            }
+            if lost {
+                break;
             }
             let deadline = client.poll_timeout();
             match self.motion.recv_until(&clock, deadline)? {
-                Some((from, bytes)) => client.handle_datagram(clock.now(), from, bytes),
+                Some((from, bytes)) => {
+                    client.handle_datagram(clock.now(), from, bytes);
+                    while let Some((from, bytes)) = self.motion.try_recv()? {
+                        client.handle_datagram(clock.now(), from, bytes);
+                    }
+                }
                 None => client.handle_timeout(clock.now()),
             }
         }
@@ -158,6 +179,7 @@ impl MpmcaNode {
             receiver,
             reference_decode_errors,
             reference_timeouts,
+            invalid_corrections,
         })
     }
 

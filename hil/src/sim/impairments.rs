@@ -7,7 +7,7 @@ use std::time::Duration;
 /// probability `reorder` delayed a further `reorder_delay` (so later datagrams overtake it);
 /// with probability `corruption` one random bit flipped; with probability `duplication`
 /// delivered twice (the copy with its own delay). Datagrams sent inside an outage window are
-/// dropped. Defaults: a perfect link (all zero).
+/// dropped; datagrams due inside a receiver stall arrive at its end. Defaults: a perfect link (all zero).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Impairments {
     /// Fixed one-way delay.
@@ -26,4 +26,7 @@ pub struct Impairments {
     pub corruption: f64,
     /// Windows [start, end) of virtual time in which everything sent is lost.
     pub outages: Vec<(Duration, Duration)>,
+    /// Windows [start, end) in which the receiver is frozen (a stalled process): datagrams due
+    /// inside one are delivered, in order, at its end, as a socket buffer would hold them.
+    pub receiver_stalls: Vec<(Duration, Duration)>,
 }

@@ -5,13 +5,13 @@
 
 use super::impairments::Impairments;
 use super::virtual_network::{NetworkStats, VirtualNetwork};
-use crate::reference::Reference;
+use crate::reference::{Reference, MAX_HORIZON};
 use crate::rsi::{
     ClientEvent, ClientSettings, ClientStats, CycleOutcome, RobMessage, RsiClient,
     RsiDecodeCounters, RsiServer, ServerEvent, ServerSettings, ServerStats, SettingsError,
     StopReason,
 };
-use crate::runtime::{MotionClient, MotionServer, Pacing, ServerControl};
+use crate::runtime::{MotionClient, MotionServer, Pacing, ReferenceSource, ServerControl};
 use std::collections::VecDeque;
 use std::net::{Ipv4Addr, SocketAddr};
 use std::time::Duration;
@@ -108,11 +108,32 @@ impl MotionPair {
         Self { settings }
     }
 
-    /// Run until `max_cycles` or the plant finishes.
+    /// Run until `max_cycles` or the plant finishes; the controller gets no reference.
     pub fn run<S: MotionServer, C: MotionClient>(
         &self,
         plant: &mut S,
         controller: &mut C,
+    ) -> Result<PairReport, SettingsError> {
+        self.run_inner(plant, controller, None)
+    }
+
+    /// Run with a vehicle: for the state of cycle k the controller gets the reference at
+    /// t = k × cycle, computed in process as the pull mode of the reference channel would
+    /// (the vehicle advances until its time ≥ t − step/2).
+    pub fn run_with_reference<S: MotionServer, C: MotionClient, V: ReferenceSource>(
+        &self,
+        plant: &mut S,
+        controller: &mut C,
+        vehicle: &mut V,
+    ) -> Result<PairReport, SettingsError> {
+        self.run_inner(plant, controller, Some(vehicle))
+    }
+
+    fn run_inner<S: MotionServer, C: MotionClient>(
+        &self,
+        plant: &mut S,
+        controller: &mut C,
+        mut vehicle: Option<&mut dyn ReferenceSource>,
     ) -> Result<PairReport, SettingsError> {
         let st = &self.settings;
         let mut server_settings = st.server;
@@ -136,7 +157,8 @@ impl MotionPair {
         let mut outcomes = Vec::with_capacity(st.max_cycles as usize);
         let mut stop = None;
         let mut finished = false;
-        let no_reference: Option<&Reference> = None;
+        let mut reference = Reference::with_capacity(MAX_HORIZON);
+        let mut first_ipoc: Option<u64> = None;
 
         client.connect(now);
         while !finished && (outcomes.len() as u64) < st.max_cycles {
@@ -187,7 +209,22 @@ impl MotionPair {
             }
             while replies.front().is_some_and(|r| r.0 <= now) {
                 if let Some((_, m)) = replies.pop_front() {
-                    if let Some(c) = controller.on_state(&m, no_reference) {
+                    // Answer only the newest state, as the MPMCA node does after a backlog.
+                    if client.pending_ipoc() != Some(m.ipoc) {
+                        continue;
+                    }
+                    let first = *first_ipoc.get_or_insert(m.ipoc);
+                    let current = match vehicle.as_mut() {
+                        Some(v) => {
+                            let t = m.ipoc.saturating_sub(first) as f64 / 1000.0;
+                            let half_step = v.step_duration().as_secs_f64() / 2.0;
+                            while v.time() + half_step < t && v.advance() {}
+                            v.reference(&mut reference);
+                            Some(&reference)
+                        }
+                        None => None,
+                    };
+                    if let Some(c) = controller.on_state(&m, current) {
                         // A state superseded meanwhile has no pending IPOC: skip quietly.
                         let _ = client.reply(now, &c);
                         if let Some(t) = client.poll_transmit() {

@@ -92,6 +92,14 @@ impl VirtualNetwork {
         }));
     }
 
+    fn arrival(&mut self, now: Duration, imp: &Impairments) -> Duration {
+        let t = now + self.delay(imp);
+        match imp.receiver_stalls.iter().find(|&&(a, b)| t >= a && t < b) {
+            Some(&(_, end)) => end,
+            None => t,
+        }
+    }
+
     fn delay(&mut self, imp: &Impairments) -> Duration {
         let jitter_ns = imp.jitter.as_nanos() as u64;
         let mut d = imp.latency + Duration::from_nanos(self.rng.below(jitter_ns + 1));
@@ -118,11 +126,11 @@ impl VirtualNetwork {
         }
         if self.rng.chance(imp.duplication) {
             self.stats.duplicated += 1;
-            let d = self.delay(&imp);
-            self.enqueue(now + d, from, to, bytes.clone());
+            let at = self.arrival(now, &imp);
+            self.enqueue(at, from, to, bytes.clone());
         }
-        let d = self.delay(&imp);
-        self.enqueue(now + d, from, to, bytes);
+        let at = self.arrival(now, &imp);
+        self.enqueue(at, from, to, bytes);
     }
 
     /// Deliver `payload` exactly at `at`, unimpaired (for injecting foreign traffic).
