@@ -108,3 +108,48 @@ impl Drop for CsvRecorder {
         let _ = self.flush();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_reach_the_file_every_n_rows_whole_and_round_trip() {
+        let dir = std::env::temp_dir().join(format!("hil-rec-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("r.csv");
+        let cols = [
+            Column {
+                name: "time",
+                unit: "s",
+            },
+            Column {
+                name: "q",
+                unit: "rad",
+            },
+        ];
+        let mut r = CsvRecorder::create(&path, &cols, RecorderSettings { flush_every: 3 }).unwrap();
+        let lines = |p: &Path| std::fs::read_to_string(p).unwrap().lines().count();
+        r.row(&[0.0, 0.1]).unwrap();
+        r.row(&[0.012, 1.0 / 3.0]).unwrap();
+        // Two rows pending: only the header is on disk, as after a SIGKILL now.
+        assert_eq!(lines(&path), 1);
+        r.row(&[0.024, -2.5e-7]).unwrap();
+        assert_eq!(lines(&path), 4);
+        assert!(r.row(&[1.0]).is_err(), "wrong column count is refused");
+        drop(r);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let mut it = text.lines();
+        assert_eq!(it.next(), Some("time [s],q [rad]"));
+        // Shortest round-trip text: parsing gives back the exact f64.
+        let third: f64 = it
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .nth(1)
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert_eq!(third, 1.0 / 3.0);
+    }
+}
