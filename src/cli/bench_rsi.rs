@@ -9,6 +9,7 @@ use hil::rsi::{
     Correction, ImuSample, PlantStatus, RobMessage, RobotState, SenMessage, RSI_MAX_DATAGRAM,
 };
 use std::hint::black_box;
+use std::io::Write as _;
 use std::time::Instant;
 
 #[derive(clap::Args)]
@@ -154,21 +155,25 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }),
     ];
 
+    // Write through a locked handle so a closed pipe is an error, not a panic.
+    let mut out = std::io::stdout().lock();
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&results)?);
+        writeln!(out, "{}", serde_json::to_string_pretty(&results)?)?;
     } else {
-        println!(
+        writeln!(
+            out,
             "{:<24} {:>7} {:>9} {:>9} {:>9}",
             "case", "bytes", "p50 µs", "p99 µs", "max µs"
-        );
+        )?;
         for r in &results {
-            println!(
+            writeln!(
+                out,
                 "{:<24} {:>7} {:>9.2} {:>9.2} {:>9.2}",
                 r.case, r.bytes, r.p50_us, r.p99_us, r.max_us
-            );
+            )?;
         }
         if cfg!(debug_assertions) {
-            println!("(debug build: run with --release for real figures)");
+            writeln!(out, "(debug build: run with --release for real figures)")?;
         }
     }
     Ok(())
