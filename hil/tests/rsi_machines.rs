@@ -105,7 +105,8 @@ fn the_first_hello_binds_the_session_and_others_are_dropped() {
         Some(ServerEvent::CycleResolved(o)) => {
             assert!(o.fresh);
             assert_eq!(o.cycle, 0);
-            assert_eq!(o.correction.unwrap().position[3], 0.5f64.to_radians());
+            // 0.5 rad went out as 28.647… deg and comes back to 0.5 rad within rounding.
+            assert!((o.correction.unwrap().position[3] - 0.5).abs() < 1e-15);
         }
         e => panic!("{e:?}"),
     }
