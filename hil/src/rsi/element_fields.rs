@@ -2,7 +2,6 @@
 
 use super::codec_error::RsiDecodeError;
 use super::wire_number::parse_wire_f64;
-use super::xml_scanner::StartTag;
 
 /// `Element.Attribute` names as one static array, e.g. `field_names!("AIPos"; "A1", "A2")`.
 macro_rules! field_names {
@@ -10,18 +9,18 @@ macro_rules! field_names {
 }
 pub(crate) use field_names;
 
-/// Read the attributes `names` of `tag` into `out` (wire units). Attributes not in `names`
+/// Read the attributes `names` out of `attributes` into `out` (wire units). Attributes not in `names`
 /// are ignored (forward compatibility). `required` is a bit mask over `names`; a missing
 /// required attribute, a duplicate, or a bad number is an error naming `fields[i]`.
 pub(crate) fn read_attributes<const K: usize>(
-    tag: &StartTag<'_>,
+    attributes: &[(&str, &str)],
     names: &[&str; K],
     fields: &[&'static str; K],
     required: u32,
     out: &mut [f64; K],
 ) -> Result<(), RsiDecodeError> {
     let mut seen = 0u32;
-    for &(name, value) in tag.attributes() {
+    for &(name, value) in attributes {
         if let Some(i) = names.iter().position(|n| *n == name) {
             if seen & (1 << i) != 0 {
                 return Err(RsiDecodeError::DuplicateField { field: fields[i] });

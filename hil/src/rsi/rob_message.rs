@@ -135,35 +135,83 @@ impl RobMessage {
                 XmlEvent::Start(tag) if tag.depth == 2 => match tag.name {
                     "RIst" => {
                         mark_once(&mut seen, 0, "RIst")?;
-                        read_attributes(&tag, &RIST_NAMES, &RIST_FIELDS, 0x3f, &mut rist)?;
+                        read_attributes(
+                            scanner.attributes(),
+                            &RIST_NAMES,
+                            &RIST_FIELDS,
+                            0x3f,
+                            &mut rist,
+                        )?;
                     }
                     "AIPos" => {
                         mark_once(&mut seen, 1, "AIPos")?;
-                        read_attributes(&tag, &A_NAMES, &AIPOS_FIELDS, 0x3f, &mut aipos)?;
+                        read_attributes(
+                            scanner.attributes(),
+                            &A_NAMES,
+                            &AIPOS_FIELDS,
+                            0x3f,
+                            &mut aipos,
+                        )?;
                     }
                     "ASPos" => {
                         mark_once(&mut seen, 2, "ASPos")?;
-                        read_attributes(&tag, &A_NAMES, &ASPOS_FIELDS, 0x3f, &mut aspos)?;
+                        read_attributes(
+                            scanner.attributes(),
+                            &A_NAMES,
+                            &ASPOS_FIELDS,
+                            0x3f,
+                            &mut aspos,
+                        )?;
                     }
                     "EIPos" => {
                         mark_once(&mut seen, 3, "EIPos")?;
-                        read_attributes(&tag, &E_NAMES, &EIPOS_FIELDS, 0x3, &mut eipos)?;
+                        read_attributes(
+                            scanner.attributes(),
+                            &E_NAMES,
+                            &EIPOS_FIELDS,
+                            0x3,
+                            &mut eipos,
+                        )?;
                     }
                     "ESPos" => {
                         mark_once(&mut seen, 4, "ESPos")?;
-                        read_attributes(&tag, &E_NAMES, &ESPOS_FIELDS, 0x3, &mut espos)?;
+                        read_attributes(
+                            scanner.attributes(),
+                            &E_NAMES,
+                            &ESPOS_FIELDS,
+                            0x3,
+                            &mut espos,
+                        )?;
                     }
                     "IMU" => {
                         mark_once(&mut seen, 5, "IMU")?;
-                        read_attributes(&tag, &IMU_NAMES, &IMU_FIELDS, 0x3f, &mut imu)?;
+                        read_attributes(
+                            scanner.attributes(),
+                            &IMU_NAMES,
+                            &IMU_FIELDS,
+                            0x3f,
+                            &mut imu,
+                        )?;
                     }
                     "Delay" => {
                         mark_once(&mut seen, 6, "Delay")?;
-                        read_attributes(&tag, &["D"], &DELAY_FIELDS, 0x1, &mut delay)?;
+                        read_attributes(
+                            scanner.attributes(),
+                            &["D"],
+                            &DELAY_FIELDS,
+                            0x1,
+                            &mut delay,
+                        )?;
                     }
                     "Stat" => {
                         mark_once(&mut seen, 7, "Stat")?;
-                        read_attributes(&tag, &["S"], &STAT_FIELDS, 0x1, &mut stat)?;
+                        read_attributes(
+                            scanner.attributes(),
+                            &["S"],
+                            &STAT_FIELDS,
+                            0x1,
+                            &mut stat,
+                        )?;
                     }
                     "IPOC" => {
                         mark_once(&mut seen, 8, "IPOC")?;

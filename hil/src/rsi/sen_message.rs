@@ -107,19 +107,31 @@ impl SenMessage {
                 XmlEvent::Start(tag) if tag.depth == 2 => match tag.name {
                     "AK" => {
                         mark_once(&mut seen, 0, "AK")?;
-                        read_attributes(&tag, &A_NAMES, &AK_FIELDS, 0x3f, &mut ak)?;
+                        read_attributes(scanner.attributes(), &A_NAMES, &AK_FIELDS, 0x3f, &mut ak)?;
                     }
                     "EK" => {
                         mark_once(&mut seen, 1, "EK")?;
-                        read_attributes(&tag, &E_NAMES, &EK_FIELDS, 0x3, &mut ek)?;
+                        read_attributes(scanner.attributes(), &E_NAMES, &EK_FIELDS, 0x3, &mut ek)?;
                     }
                     "Vel" => {
                         mark_once(&mut seen, 2, "Vel")?;
-                        read_attributes(&tag, &RATE_NAMES, &VEL_FIELDS, 0xff, &mut vel)?;
+                        read_attributes(
+                            scanner.attributes(),
+                            &RATE_NAMES,
+                            &VEL_FIELDS,
+                            0xff,
+                            &mut vel,
+                        )?;
                     }
                     "Acc" => {
                         mark_once(&mut seen, 3, "Acc")?;
-                        read_attributes(&tag, &RATE_NAMES, &ACC_FIELDS, 0xff, &mut acc)?;
+                        read_attributes(
+                            scanner.attributes(),
+                            &RATE_NAMES,
+                            &ACC_FIELDS,
+                            0xff,
+                            &mut acc,
+                        )?;
                     }
                     "IPOC" => {
                         mark_once(&mut seen, 4, "IPOC")?;

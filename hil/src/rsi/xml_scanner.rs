@@ -14,26 +14,16 @@ pub const MAX_ATTRIBUTES: usize = 16;
 /// Deepest element nesting accepted (root is depth 1).
 pub const MAX_DEPTH: usize = 8;
 
-/// One start tag: name and attributes as slices of the input.
+/// One start tag: its name (a slice of the input) and depth. Its attributes stay in the
+/// scanner ([`XmlScanner::attributes`]) so events are small to move.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct StartTag<'a> {
     pub name: &'a str,
-    attributes: [(&'a str, &'a str); MAX_ATTRIBUTES],
-    attribute_count: usize,
     /// Nesting depth of this element (root = 1).
     pub depth: usize,
 }
 
-impl<'a> StartTag<'a> {
-    /// Attributes as (name, raw value) pairs, in document order.
-    pub fn attributes(&self) -> &[(&'a str, &'a str)] {
-        &self.attributes[..self.attribute_count]
-    }
-}
-
 /// A scanner event.
-// Unboxed: the scanner must not allocate.
-#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum XmlEvent<'a> {
     /// `<name a="v">` or `<name a="v"/>` (an empty element is followed by its `End`).
@@ -54,6 +44,8 @@ pub(crate) struct XmlScanner<'a> {
     max_elements: usize,
     root_closed: bool,
     pending_end: bool,
+    attributes: [(&'a str, &'a str); MAX_ATTRIBUTES],
+    attribute_count: usize,
 }
 
 fn is_space(b: u8) -> bool {
@@ -76,7 +68,14 @@ impl<'a> XmlScanner<'a> {
             max_elements,
             root_closed: false,
             pending_end: false,
+            attributes: [("", ""); MAX_ATTRIBUTES],
+            attribute_count: 0,
         }
+    }
+
+    /// Attributes of the last `Start` event as (name, raw value) pairs, in document order.
+    pub fn attributes(&self) -> &[(&'a str, &'a str)] {
+        &self.attributes[..self.attribute_count]
     }
 
     fn bytes(&self) -> &'a [u8] {
@@ -230,12 +229,11 @@ impl<'a> XmlScanner<'a> {
         }
         self.pos += 1;
         let name = self.name()?;
-        let mut tag = StartTag {
+        let tag = StartTag {
             name,
-            attributes: [("", ""); MAX_ATTRIBUTES],
-            attribute_count: 0,
             depth: self.depth + 1,
         };
+        self.attribute_count = 0;
         loop {
             let before = self.pos;
             self.skip_space();
@@ -303,13 +301,13 @@ impl<'a> XmlScanner<'a> {
                     }
                     let value = &self.src[value_start..self.pos];
                     self.pos += 1;
-                    if tag.attribute_count == MAX_ATTRIBUTES {
+                    if self.attribute_count == MAX_ATTRIBUTES {
                         return Err(RsiDecodeError::TooManyAttributes {
                             max: MAX_ATTRIBUTES,
                         });
                     }
-                    tag.attributes[tag.attribute_count] = (attr, value);
-                    tag.attribute_count += 1;
+                    self.attributes[self.attribute_count] = (attr, value);
+                    self.attribute_count += 1;
                 }
             }
         }
@@ -340,7 +338,7 @@ mod tests {
         let mut out = Vec::new();
         while let Some(e) = s.next_event()? {
             out.push(match e {
-                XmlEvent::Start(t) => format!("S{}:{}:{:?}", t.depth, t.name, t.attributes()),
+                XmlEvent::Start(t) => format!("S{}:{}:{:?}", t.depth, t.name, s.attributes()),
                 XmlEvent::Text { text, depth } => format!("T{depth}:{text}"),
                 XmlEvent::End { depth } => format!("E{depth}"),
             });
