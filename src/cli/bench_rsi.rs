@@ -26,6 +26,7 @@ pub struct Args {
 struct CaseResult {
     case: &'static str,
     bytes: usize,
+    min_us: f64,
     p50_us: f64,
     p99_us: f64,
     max_us: f64,
@@ -47,6 +48,7 @@ fn measure(case: &'static str, bytes: usize, iterations: usize, mut f: impl FnMu
     CaseResult {
         case,
         bytes,
+        min_us: samples[0],
         p50_us: rank(0.5),
         p99_us: rank(0.99),
         max_us: samples[samples.len() - 1],
@@ -162,14 +164,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     } else {
         writeln!(
             out,
-            "{:<24} {:>7} {:>9} {:>9} {:>9}",
-            "case", "bytes", "p50 µs", "p99 µs", "max µs"
+            "{:<24} {:>7} {:>9} {:>9} {:>9} {:>9}",
+            "case", "bytes", "min µs", "p50 µs", "p99 µs", "max µs"
         )?;
         for r in &results {
             writeln!(
                 out,
-                "{:<24} {:>7} {:>9.2} {:>9.2} {:>9.2}",
-                r.case, r.bytes, r.p50_us, r.p99_us, r.max_us
+                "{:<24} {:>7} {:>9.2} {:>9.2} {:>9.2} {:>9.2}",
+                r.case, r.bytes, r.min_us, r.p50_us, r.p99_us, r.max_us
             )?;
         }
         if cfg!(debug_assertions) {
