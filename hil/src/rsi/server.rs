@@ -238,6 +238,8 @@ impl RsiServer {
     /// Feed one received datagram. Datagrams from other addresses than the session peer,
     /// undecodable ones, hellos after the session opened and replies with a stale or unknown
     /// IPOC are counted and dropped.
+    // `%` rather than `is_multiple_of` (Rust 1.87): the workspace declares rust-version 1.85.
+    #[allow(clippy::manual_is_multiple_of)]
     pub fn handle_datagram(&mut self, _now: Duration, from: SocketAddr, bytes: &[u8]) {
         if !self.peer.accepts(from) {
             self.stats.foreign += 1;
@@ -285,8 +287,7 @@ impl RsiServer {
                 let newest_sent = self.pending.map_or(self.last_resolved_ipoc, |p| p.ipoc);
                 let known = msg.ipoc <= newest_sent
                     && msg.ipoc >= self.settings.ipoc_origin
-                    && (msg.ipoc - self.settings.ipoc_origin)
-                        .is_multiple_of(self.settings.cycle_ms());
+                    && (msg.ipoc - self.settings.ipoc_origin) % self.settings.cycle_ms() == 0;
                 if known {
                     self.stats.stale += 1;
                 } else {

@@ -56,9 +56,11 @@ pub enum SettingsError {
 
 impl ServerSettings {
     /// Check the settings; the server refuses invalid ones.
+    // `%` rather than `is_multiple_of` (Rust 1.87): the workspace declares rust-version 1.85.
+    #[allow(clippy::manual_is_multiple_of)]
     pub fn validate(&self) -> Result<(), SettingsError> {
         let ns = self.cycle.as_nanos();
-        if ns == 0 || !ns.is_multiple_of(1_000_000) {
+        if ns == 0 || ns % 1_000_000 != 0 {
             return Err(SettingsError::Cycle);
         }
         if self.late_limit == 0 {
