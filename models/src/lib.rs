@@ -5,6 +5,7 @@ pub mod helicopter;
 pub mod lti;
 
 pub mod edp;
+pub mod identification;
 pub mod oscillation;
 pub mod pilot;
 pub mod washout_filters;
