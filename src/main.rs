@@ -22,6 +22,9 @@ enum Command {
     /// Inspect the models (pilot loops, oscillation model, CMS kinematics).
     #[command(subcommand)]
     Analyze(Analyze),
+    /// Identify the oscillation model per axis from a multisine recording (paper section 4.1,
+    /// eq. 9–11, Table 2, Fig. 3).
+    Identify(cli::identify::Args),
     /// Benchmarks: medians and percentiles of the real-time parts.
     #[command(subcommand)]
     Bench(Bench),
@@ -54,6 +57,7 @@ fn main() -> std::process::ExitCode {
         Command::Analyze(Analyze::Pilot(a)) => cli::analyze_pilot::run(a),
         Command::Analyze(Analyze::Om(a)) => cli::analyze_om::run(a),
         Command::Analyze(Analyze::Cms(a)) => cli::analyze_cms::run(a),
+        Command::Identify(a) => cli::identify::run(a),
         Command::Bench(Bench::Mpc(a)) => cli::bench_mpc::run(a),
         Command::Bench(Bench::Plant(a)) => cli::bench_plant::run(a),
         Command::Bench(Bench::Rsi(a)) => cli::bench_rsi::run(a),

@@ -6,4 +6,6 @@ pub mod analyze_pilot;
 pub mod bench_mpc;
 pub mod bench_plant;
 pub mod bench_rsi;
+pub mod identify;
+mod identify_csv;
 pub mod run;

@@ -1,0 +1,341 @@
+//! `cuebench identify`: the oscillation model (OM) of each specific-force axis from a recorded
+//! multisine experiment (paper section 4.1): eq. (9) from cross spectra, eq. (10) fitted by
+//! minimising eq. (11), reported in Table 2's form, with a Bode plot like Fig. 3.
+//!
+//! Today it reads a recording (`--from-csv`, format in `identify_csv.rs`); the closed-loop
+//! excitation through the MPMCA against the emulator calls the same library function,
+//! `models::identification::identify_axis`, on in-memory signals.
+
+use super::identify_csv::{read_recording, AxisRecord, AxisRequest, Recording};
+use crate::plot::{bode, BodeCurve};
+use anyhow::{bail, Context};
+use models::identification::{
+    detect_period, identify_axis, BlaLine, FitSettings, FitStart, IdentificationInput,
+    IdentifiedOm, LineSelection, LmStatus, OmCoefficients, RecordLayout,
+};
+use models::lti::{log_space, BodePoint};
+use models::oscillation::{OscillationAxis, OscillationModel, SecondOrder};
+use std::path::{Path, PathBuf};
+
+/// Axis selection of `--axis`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum AxisArg {
+    /// Longitudinal fx.
+    X,
+    /// Lateral fy.
+    Y,
+    /// Vertical fz.
+    Z,
+    /// Every axis present in the recording.
+    All,
+}
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Recording to identify from (CSV: time, and f̂, f^e, f^m per axis; see the docs of
+    /// `cli/identify_csv.rs`).
+    #[arg(long, value_name = "FILE")]
+    from_csv: Option<PathBuf>,
+    /// Axis to identify.
+    #[arg(long, value_enum, default_value_t = AxisArg::All)]
+    axis: AxisArg,
+    /// Write identify.json and bode_<axis>.png here.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Print JSON instead of the table.
+    #[arg(long)]
+    json: bool,
+    /// Configured OM to compare with: `default` (Table 2 as corrected in DESIGN.md §4) or a
+    /// JSON/TOML file holding an OscillationModel (x, y, z: zeros/poles {zeta, omega}).
+    #[arg(long, value_name = "default|FILE")]
+    truth: Option<String>,
+    /// Samples per period of the excitation (default: detected from the reference).
+    #[arg(long)]
+    period_samples: Option<usize>,
+    /// Samples skipped before the first analysed period (default: one period).
+    #[arg(long)]
+    lead_in_samples: Option<usize>,
+    /// Lines are the bins of the reference above this power ratio to the strongest bin.
+    #[arg(long, default_value_t = 1e-4)]
+    line_threshold: f64,
+}
+
+#[derive(serde::Serialize)]
+struct Report {
+    file: String,
+    sample_time_s: f64,
+    samples: usize,
+    samples_per_period: usize,
+    lead_in_samples: usize,
+    axes: Vec<AxisReport>,
+    plots: Vec<String>,
+}
+
+#[derive(serde::Serialize)]
+struct AxisReport {
+    axis: String,
+    /// Eq. (10) coefficients, SI (s, s²).
+    coefficients: OmCoefficients,
+    /// [a1, a2, b1, b2] × 10³ as Table 2 prints them.
+    coefficients_x1e3: [f64; 4],
+    zeros: SecondOrder,
+    poles: SecondOrder,
+    cost_eq11: f64,
+    rms_log_error: f64,
+    iterations: usize,
+    status: LmStatus,
+    start: FitStart,
+    periods: usize,
+    lines: Vec<BlaLine>,
+    configured: Option<OscillationAxis>,
+    errors: Option<AxisErrors>,
+}
+
+#[derive(serde::Serialize)]
+struct AxisErrors {
+    pole_omega_relative: f64,
+    pole_zeta_absolute: f64,
+    zero_omega_relative: f64,
+    zero_zeta_absolute: f64,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let Some(path) = args.from_csv.as_deref() else {
+        bail!(
+            "identify needs --from-csv FILE: the closed-loop excitation against the emulator \
+             (or --cms) is not wired into this command yet"
+        );
+    };
+    if !(args.line_threshold > 0.0 && args.line_threshold < 1.0) {
+        bail!(
+            "--line-threshold must lie in (0, 1), got {}",
+            args.line_threshold
+        );
+    }
+    let request = match args.axis {
+        AxisArg::X => AxisRequest::Only('x'),
+        AxisArg::Y => AxisRequest::Only('y'),
+        AxisArg::Z => AxisRequest::Only('z'),
+        AxisArg::All => AxisRequest::AllPresent,
+    };
+    let truth = args.truth.as_deref().map(load_truth).transpose()?;
+    let recording = read_recording(path, request)?;
+    let layout = layout_of(&recording, path, &args)?;
+
+    let mut axes = Vec::new();
+    let mut identified = Vec::new();
+    for rec in &recording.axes {
+        let input = IdentificationInput {
+            sample_time_s: recording.sample_time_s,
+            reference: &rec.reference,
+            expected: &rec.expected,
+            measured: &rec.measured,
+            layout,
+            lines: LineSelection::Detect {
+                relative_threshold: args.line_threshold,
+            },
+            fit: FitSettings::default(),
+        };
+        let om = identify_axis(&input)
+            .with_context(|| format!("{}: axis {}", path.display(), rec.axis))?;
+        let configured = truth.as_ref().map(|t| *axis_of(t, rec.axis));
+        axes.push(axis_report(rec, &om, configured));
+        identified.push((rec.axis, om, configured));
+    }
+
+    let mut plots = Vec::new();
+    let mut report = Report {
+        file: path.display().to_string(),
+        sample_time_s: recording.sample_time_s,
+        samples: recording.samples,
+        samples_per_period: layout.samples_per_period,
+        lead_in_samples: layout.lead_in_samples,
+        axes,
+        plots: Vec::new(),
+    };
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        for (axis, om, configured) in &identified {
+            let p = dir.join(format!("bode_{axis}.png"));
+            write_bode(&p, *axis, om, configured.as_ref())?;
+            plots.push(p.display().to_string());
+        }
+        report.plots = plots;
+        let json_path = dir.join("identify.json");
+        std::fs::write(&json_path, serde_json::to_string_pretty(&report)?)
+            .with_context(|| format!("writing {}", json_path.display()))?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        print_table(&report);
+    }
+    Ok(())
+}
+
+fn layout_of(recording: &Recording, path: &Path, args: &Args) -> anyhow::Result<RecordLayout> {
+    let first = &recording.axes[0];
+    let samples_per_period = match args.period_samples {
+        Some(n) => n,
+        None => detect_period(&first.reference, 1e-4).with_context(|| {
+            format!(
+                "{}: axis {}: the reference f̂ does not repeat (no two whole periods found); \
+                 give --period-samples",
+                path.display(),
+                first.axis
+            )
+        })?,
+    };
+    Ok(RecordLayout {
+        samples_per_period,
+        lead_in_samples: args.lead_in_samples.unwrap_or(samples_per_period),
+    })
+}
+
+fn load_truth(spec: &str) -> anyhow::Result<OscillationModel> {
+    if spec == "default" {
+        return Ok(OscillationModel::default());
+    }
+    let text = std::fs::read_to_string(spec).with_context(|| format!("reading --truth {spec}"))?;
+    if spec.ends_with(".json") {
+        serde_json::from_str(&text).with_context(|| format!("{spec}: not an OscillationModel"))
+    } else {
+        toml::from_str(&text).with_context(|| format!("{spec}: not an OscillationModel"))
+    }
+}
+
+fn axis_of(model: &OscillationModel, axis: char) -> &OscillationAxis {
+    match axis {
+        'x' => &model.x,
+        'y' => &model.y,
+        _ => &model.z,
+    }
+}
+
+fn axis_report(
+    rec: &AxisRecord,
+    om: &IdentifiedOm,
+    configured: Option<OscillationAxis>,
+) -> AxisReport {
+    let c = om.fit.coefficients;
+    let got = om.fit.axis;
+    AxisReport {
+        axis: rec.axis.to_string(),
+        coefficients: c,
+        coefficients_x1e3: [c.a1 * 1e3, c.a2 * 1e3, c.b1 * 1e3, c.b2 * 1e3],
+        zeros: got.zeros,
+        poles: got.poles,
+        cost_eq11: om.fit.cost,
+        rms_log_error: om.fit.rms_log_error,
+        iterations: om.fit.iterations,
+        status: om.fit.status,
+        start: om.fit.start,
+        periods: om.estimate.periods,
+        lines: om.estimate.lines.clone(),
+        configured,
+        errors: configured.map(|t| AxisErrors {
+            pole_omega_relative: got.poles.omega / t.poles.omega - 1.0,
+            pole_zeta_absolute: got.poles.zeta - t.poles.zeta,
+            zero_omega_relative: got.zeros.omega / t.zeros.omega - 1.0,
+            zero_zeta_absolute: got.zeros.zeta - t.zeros.zeta,
+        }),
+    }
+}
+
+fn print_table(r: &Report) {
+    println!(
+        "{}: dt {} s, {} samples, period {} samples ({:.2} s), lead-in {} samples",
+        r.file,
+        r.sample_time_s,
+        r.samples,
+        r.samples_per_period,
+        r.samples_per_period as f64 * r.sample_time_s,
+        r.lead_in_samples
+    );
+    println!("Table 2 form (a1, a2, b1, b2 × 10³; Ho = [ζ̄, ω̄]/[ζ, ω], ω in rad/s):");
+    println!(
+        "{:<5}{:>8}{:>8}{:>8}{:>8}   {:<34}{:>10}{:>7}{:>8}",
+        "axis", "a1", "a2", "b1", "b2", "Ho", "cost(11)", "lines", "periods"
+    );
+    for a in &r.axes {
+        let k = a.coefficients_x1e3;
+        let form = |z: &SecondOrder, p: &SecondOrder| {
+            format!(
+                "[{:.3}, {:.2}]/[{:.3}, {:.2}]",
+                z.zeta, z.omega, p.zeta, p.omega
+            )
+        };
+        println!(
+            "f{:<4}{:>8.3}{:>8.3}{:>8.3}{:>8.3}   {:<34}{:>10.2e}{:>7}{:>8}",
+            a.axis,
+            k[0],
+            k[1],
+            k[2],
+            k[3],
+            form(&a.zeros, &a.poles),
+            a.cost_eq11,
+            a.lines.len(),
+            a.periods
+        );
+        if let (Some(t), Some(e)) = (&a.configured, &a.errors) {
+            println!(
+                "{:<37}{:<34}ω {:+.2} %, ζ {:+.4}; ω̄ {:+.2} %, ζ̄ {:+.4}",
+                "     configured",
+                form(&t.zeros, &t.poles),
+                100.0 * e.pole_omega_relative,
+                e.pole_zeta_absolute,
+                100.0 * e.zero_omega_relative,
+                e.zero_zeta_absolute
+            );
+        }
+    }
+    for p in &r.plots {
+        println!("wrote {p}");
+    }
+}
+
+/// Fig. 3: H̃o at the lines (markers) and the fitted Ho (line), plus the configured OM.
+fn write_bode(
+    path: &Path,
+    axis: char,
+    om: &IdentifiedOm,
+    configured: Option<&OscillationAxis>,
+) -> anyhow::Result<()> {
+    let fit = om.fit.coefficients;
+    let dense = log_space(0.1, 100.0, 300);
+    let mut curves = vec![BodeCurve::new(
+        "fit Ho, eq. (10)",
+        models::lti::bode(&|w| fit.frequency_response(w), &dense),
+    )];
+    if let Some(t) = configured {
+        let c = OmCoefficients::from_axis(t);
+        curves.push(BodeCurve::new(
+            "configured",
+            models::lti::bode(&|w| c.frequency_response(w), &dense),
+        ));
+    }
+    // Measured phases placed on the same branch as the fit at each line.
+    let omegas: Vec<f64> = om.estimate.lines.iter().map(|l| l.omega_rad_s).collect();
+    let fit_at_lines = models::lti::bode(&|w| fit.frequency_response(w), &omegas);
+    let measured: Vec<BodePoint> = om
+        .estimate
+        .lines
+        .iter()
+        .zip(&fit_at_lines)
+        .map(|(l, f)| {
+            let h = l.response();
+            let phase = h.arg().to_degrees();
+            BodePoint {
+                omega: l.omega_rad_s,
+                magnitude: h.norm(),
+                phase_deg: phase + 360.0 * ((f.phase_deg - phase) / 360.0).round(),
+            }
+        })
+        .collect();
+    bode(
+        path,
+        &format!("Oscillation model f{axis}: estimate eq. (9) and fit eq. (10)"),
+        &curves,
+        &[BodeCurve::new("H̃o, eq. (9)", measured)],
+    )
+}

@@ -1,0 +1,164 @@
+//! End-to-end: `cuebench identify --from-csv` on the committed synthetic lateral recording
+//! (fixtures/identification/synthetic_y.csv, made by tests/identify_fixture.rs from the
+//! DESIGN.md §4 lateral OM [0.46, 58.6]/[0.06, 21.1]), and its error messages.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn fixture() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures/identification/synthetic_y.csv")
+}
+
+fn cuebench(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cuebench"))
+        .args(args)
+        .output()
+        .expect("run cuebench")
+}
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cuebench-identify-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn identifies_the_lateral_om_of_the_fixture() {
+    let out_dir = temp_dir("ok");
+    let f = fixture();
+    let out = cuebench(&[
+        "identify",
+        "--from-csv",
+        f.to_str().unwrap(),
+        "--axis",
+        "y",
+        "--truth",
+        "default",
+        "--json",
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // The generator's design: 12 ms, 1745-sample period (detected), one period of lead-in.
+    assert!((v["sample_time_s"].as_f64().unwrap() - 0.012).abs() < 1e-12);
+    assert_eq!(v["samples_per_period"], 1745);
+    assert_eq!(v["lead_in_samples"], 1745);
+    let axes = v["axes"].as_array().unwrap();
+    assert_eq!(axes.len(), 1);
+    let y = &axes[0];
+    assert_eq!(y["axis"], "y");
+    assert_eq!(y["periods"], 2);
+    assert_eq!(
+        y["lines"].as_array().unwrap().len(),
+        15,
+        "15 sines, paper section 4.1"
+    );
+    let num = |p: &[&str]| {
+        p.iter()
+            .fold(y, |v, k| &v[*k])
+            .as_f64()
+            .unwrap_or_else(|| panic!("{p:?}"))
+    };
+    // Truth [0.06, 21.1] poles: ω within 1 %, ζ within 0.01 (issue 8 asks 5 % / 0.02 on the
+    // emulator); the zeros, above the 45 rad/s band for y, within 3 % / 0.02.
+    assert!((num(&["poles", "omega"]) / 21.1 - 1.0).abs() < 0.01);
+    assert!((num(&["poles", "zeta"]) - 0.06).abs() < 0.01);
+    assert!((num(&["zeros", "omega"]) / 58.6 - 1.0).abs() < 0.03);
+    assert!((num(&["zeros", "zeta"]) - 0.46).abs() < 0.02);
+    // Table 2's ×10³ coefficients agree with the pairs: b2 = 10³/ω² (eq. 12 vs eq. 10).
+    let b2 = y["coefficients_x1e3"][3].as_f64().unwrap();
+    assert!((b2 - 1e3 / num(&["poles", "omega"]).powi(2)).abs() < 1e-9);
+    assert!((num(&["errors", "pole_omega_relative"])).abs() < 0.01);
+    // Files: the JSON and a PNG Bode plot.
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("identify.json")).unwrap())
+            .unwrap();
+    assert_eq!(json["axes"][0]["axis"], "y");
+    let png = std::fs::read(out_dir.join("bode_y.png")).unwrap();
+    assert_eq!(&png[..4], b"\x89PNG");
+    let _ = std::fs::remove_dir_all(out_dir);
+}
+
+#[test]
+fn text_table_shows_table2_form_and_the_configured_pair() {
+    let f = fixture();
+    let out = cuebench(&[
+        "identify",
+        "--from-csv",
+        f.to_str().unwrap(),
+        "--truth",
+        "default",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("Table 2 form"), "{text}");
+    assert!(
+        text.contains("configured") && text.contains("[0.460, 58.60]/[0.060, 21.10]"),
+        "{text}"
+    );
+}
+
+fn fails_with(args: &[&str], needle: &str) {
+    let out = cuebench(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{args:?} should fail");
+    assert!(
+        err.contains(needle),
+        "{args:?}: stderr {err:?} lacks {needle:?}"
+    );
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+#[test]
+fn errors_name_file_line_and_column() {
+    let dir = temp_dir("err");
+    let f = fixture();
+    let f = f.to_str().unwrap();
+    // The fixture has only y columns.
+    fails_with(
+        &["identify", "--from-csv", f, "--axis", "x"],
+        "axis x: missing column(s) specific_force_reference_x",
+    );
+    // A bad number on data line 3 (file line 4), column 3.
+    let text = std::fs::read_to_string(f).unwrap();
+    let original: Vec<String> = text.lines().map(String::from).collect();
+    let mut lines = original.clone();
+    lines[3] = "0.036,0.1,abc,0.2".into();
+    let bad = write(&dir, "bad.csv", &(lines.join("\n") + "\n"));
+    fails_with(
+        &["identify", "--from-csv", &bad],
+        &format!("{bad}:4: column 3 `specific_force_expected_y`: cannot read `abc`"),
+    );
+    // One and a half periods: too short for lead-in + two periods.
+    let short = write(
+        &dir,
+        "short.csv",
+        &(original[..1 + 2 * 1745].join("\n") + "\n"),
+    );
+    fails_with(
+        &["identify", "--from-csv", &short, "--period-samples", "1745"],
+        "record too short: 3490 samples, need at least 5235",
+    );
+    // A constant reference: no excitation (no period to find).
+    let mut flat = vec![lines[0].clone()];
+    flat.extend((0..100).map(|i| format!("{:.3},0,0,0", i as f64 * 0.012)));
+    let flat = write(&dir, "flat.csv", &(flat.join("\n") + "\n"));
+    fails_with(&["identify", "--from-csv", &flat], "does not repeat");
+    // No --from-csv: says what is missing.
+    fails_with(&["identify"], "--from-csv");
+    let _ = std::fs::remove_dir_all(dir);
+}
