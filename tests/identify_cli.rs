@@ -85,6 +85,38 @@ fn identifies_the_lateral_om_of_the_fixture() {
 }
 
 #[test]
+fn truth_from_a_toml_file_sets_the_reported_errors() {
+    // A configured lateral pole at 22.155 rad/s (5 % above the fixture's 21.1): the reported
+    // relative error is then 21.1/22.155 − 1 ≈ −4.8 %, within the 1 % identification error.
+    let dir = temp_dir("truth");
+    let toml = "[x.zeros]\nzeta = 0.04\nomega = 36.4\n[x.poles]\nzeta = 0.13\nomega = 24.2\n\
+                [y.zeros]\nzeta = 0.46\nomega = 58.6\n[y.poles]\nzeta = 0.06\nomega = 22.155\n\
+                [z.zeros]\nzeta = 0.41\nomega = 46.5\n[z.poles]\nzeta = 0.10\nomega = 27.0\n";
+    let truth = write(&dir, "truth.toml", toml);
+    let f = fixture();
+    let out = cuebench(&[
+        "identify",
+        "--from-csv",
+        f.to_str().unwrap(),
+        "--truth",
+        &truth,
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let e = v["axes"][0]["errors"]["pole_omega_relative"]
+        .as_f64()
+        .unwrap();
+    assert!((e - (21.1 / 22.155 - 1.0)).abs() < 0.01, "{e}");
+    assert_eq!(v["axes"][0]["configured"]["poles"]["omega"], 22.155);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
 fn text_table_shows_table2_form_and_the_configured_pair() {
     let f = fixture();
     let out = cuebench(&[
@@ -158,6 +190,12 @@ fn errors_name_file_line_and_column() {
     flat.extend((0..100).map(|i| format!("{:.3},0,0,0", i as f64 * 0.012)));
     let flat = write(&dir, "flat.csv", &(flat.join("\n") + "\n"));
     fails_with(&["identify", "--from-csv", &flat], "does not repeat");
+    // A truth file that is not an OscillationModel.
+    let truth = write(&dir, "truth.json", "{\"x\": 1}");
+    fails_with(
+        &["identify", "--from-csv", f, "--truth", &truth],
+        "truth.json: not an OscillationModel",
+    );
     // No --from-csv: says what is missing.
     fails_with(&["identify"], "--from-csv");
     let _ = std::fs::remove_dir_all(dir);

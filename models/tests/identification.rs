@@ -218,6 +218,35 @@ fn noisy_recovery_within_one_percent_and_one_hundredth() {
 }
 
 #[test]
+fn a_known_measurement_delay_is_removed_before_the_fit() {
+    // f^m recorded 4 samples (48 ms, the emulator's transport delay) after f^e: eq. (10) has no
+    // delay term, so uncompensated the lateral model comes out wrong; with measured_delay_s =
+    // 0.048 the truth returns (the shift is exactly e^{−jωτ} in the DFT of periodic data).
+    let d = design();
+    let axis = OscillationModel::default().y;
+    let r = record(&d, None, &axis, 0.0);
+    let delay = 4;
+    let mut late = vec![r.measured[0]; delay];
+    late.extend_from_slice(&r.measured[..r.measured.len() - delay]);
+    let mut input = IdentificationInput::for_design(
+        &d,
+        d.samples_per_period(),
+        &r.reference,
+        &r.expected,
+        &late,
+    );
+    let raw = identify_axis(&input).unwrap();
+    let e_raw = errors(&raw.fit.axis, &axis);
+    // Measured: the zeros absorb the delay's phase (ζ̄ off by ~1.0) and the pole frequency is
+    // off by ~1.3 %, beyond the 1 % asked of the identification.
+    assert!(e_raw[0] > 0.01 && e_raw[3] > 0.3, "raw {e_raw:?}");
+    input.measured_delay_s = 0.048;
+    let fixed = identify_axis(&input).unwrap();
+    let e = errors(&fixed.fit.axis, &axis);
+    assert!(e.iter().all(|x| *x < 1e-6), "compensated {e:?}");
+}
+
+#[test]
 fn synthetic_records_are_deterministic() {
     let d = design();
     let axis = OscillationModel::default().x;
@@ -315,7 +344,7 @@ fn error_cases_name_the_problem() {
             ..
         }
     ));
-    // A flat amplitude shape with a corner is not needed; a bad corner is rejected.
+    // A non-positive corner of the amplitude shape is rejected.
     assert!(Multisine::design(&MultisineSettings {
         amplitude_shape: AmplitudeShape::ConstantDisplacementBelow { corner_rad_s: -1.0 },
         ..MultisineSettings::default()

@@ -55,6 +55,9 @@ pub struct Args {
     /// Samples skipped before the first analysed period (default: one period).
     #[arg(long)]
     lead_in_samples: Option<usize>,
+    /// Known delay of f^m behind f^e in the recording, s, removed before the fit.
+    #[arg(long, default_value_t = 0.0)]
+    measured_delay_s: f64,
     /// Lines are the bins of the reference above this power ratio to the strongest bin.
     #[arg(long, default_value_t = 1e-4)]
     line_threshold: f64,
@@ -134,6 +137,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             lines: LineSelection::Detect {
                 relative_threshold: args.line_threshold,
             },
+            measured_delay_s: args.measured_delay_s,
             fit: FitSettings::default(),
         };
         let om = identify_axis(&input)

@@ -47,7 +47,8 @@ const ROLES: [(&str, &str); 3] = [
     ("specific_force_measured", "f_meas"),
 ];
 
-/// Which column of the header a cell is: `None` for time, `Some((axis, role))` for a signal.
+/// Which column of the header a cell is: `Some(None)` for time, `Some(Some((axis, role)))` for
+/// a signal (role 0 f̂, 1 f^e, 2 f^m), `None` for a column identify does not use.
 fn classify(name: &str) -> Option<Option<(char, usize)>> {
     if name == "time" || name == "t_s" {
         return Some(None);

@@ -78,6 +78,19 @@ pub struct BlaEstimate {
     pub frequency_resolution_rad_s: f64,
 }
 
+impl BlaEstimate {
+    /// Removes a known pure delay τ (s) of f^m behind f^e (e.g. a transport delay the expected
+    /// signal does not contain): H̃(ω) ← H̃(ω) e^{+jωτ}, the exact effect in the DFT of a
+    /// periodic record. Standard deviations and coherences are unchanged (|e^{jωτ}| = 1).
+    pub fn compensate_delay(&mut self, delay_s: f64) {
+        for l in &mut self.lines {
+            let h = l.response() * Complex::from_polar(1.0, l.omega_rad_s * delay_s);
+            l.response_re = h.re;
+            l.response_im = h.im;
+        }
+    }
+}
+
 /// Estimates eq. (9) from a record of the reference f̂, the expected f^e (the MPMCA's model
 /// output) and the measured f^m of one axis, all in m/s², sampled every `sample_time_s`.
 pub fn estimate_bla(

@@ -22,6 +22,10 @@ pub struct IdentificationInput<'a> {
     pub layout: RecordLayout,
     /// Excited lines.
     pub lines: LineSelection,
+    /// Known delay of f^m behind f^e, s, removed from H̃ before the fit (0: none). Use it when
+    /// the expected signal is stamped at the command and the measured one arrives later (a
+    /// transport delay the MPMCA's f^e does not model), since eq. (10) has no delay term.
+    pub measured_delay_s: f64,
     /// Fit settings.
     pub fit: FitSettings,
 }
@@ -43,6 +47,7 @@ impl<'a> IdentificationInput<'a> {
             measured,
             layout: design.layout(lead_in_samples),
             lines: design.line_selection(),
+            measured_delay_s: 0.0,
             fit: FitSettings::default(),
         }
     }
@@ -59,7 +64,13 @@ pub struct IdentifiedOm {
 
 /// Estimates eq. (9) from the record and fits eq. (10) by minimising eq. (11).
 pub fn identify_axis(input: &IdentificationInput) -> Result<IdentifiedOm, IdentificationError> {
-    let estimate = estimate_bla(
+    if !input.measured_delay_s.is_finite() {
+        return Err(IdentificationError::InvalidSetting {
+            name: "measured_delay_s",
+            reason: format!("must be finite, got {}", input.measured_delay_s),
+        });
+    }
+    let mut estimate = estimate_bla(
         input.sample_time_s,
         input.reference,
         input.expected,
@@ -67,6 +78,7 @@ pub fn identify_axis(input: &IdentificationInput) -> Result<IdentifiedOm, Identi
         &input.layout,
         &input.lines,
     )?;
+    estimate.compensate_delay(input.measured_delay_s);
     let fit = fit_om(&estimate, &input.fit)?;
     Ok(IdentifiedOm { estimate, fit })
 }
