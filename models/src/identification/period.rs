@@ -3,14 +3,16 @@
 
 /// The smallest N (2 ≤ N ≤ len/2, so two whole periods are present) with
 /// |x[i+N] − x[i]| ≤ `relative_tolerance` · max|x − mean| for every i, or `None` if the signal
-/// is constant or no such N exists. O(len · N) worst case, early exit per candidate.
+/// is constant (to 1e-12 relative) or no such N exists. O(len · N) worst case, early exit per candidate.
 pub fn detect_period(signal: &[f64], relative_tolerance: f64) -> Option<usize> {
     if signal.len() < 4 || signal.iter().any(|v| !v.is_finite()) {
         return None;
     }
     let mean = signal.iter().sum::<f64>() / signal.len() as f64;
     let span = signal.iter().map(|x| (x - mean).abs()).fold(0.0, f64::max);
-    if span == 0.0 {
+    // Constant up to the rounding of the mean (a gravity-only channel): no excitation.
+    let scale = signal.iter().map(|x| x.abs()).fold(0.0, f64::max);
+    if span <= 1e-12 * scale {
         return None;
     }
     let tol = relative_tolerance * span;
