@@ -1,1 +1,30 @@
-//! controller crate: see ARCHITECTURE.md.
+//! The MPMCA controller (DESIGN.md section 5): the linearised MPC problem of eq. (7)–(8) with the
+//! oscillation-model augmentation (13)–(15), its QP solvers (a structure-exploiting ADMM/Riccati
+//! solver for the real-time path and Clarabel as the reference), and the real-time iteration.
+//! Never touches a socket or reads a clock: time comes in through [`clock::Clock`].
+
+pub mod admm_solver;
+pub mod clarabel_solver;
+pub mod clock;
+pub mod config;
+pub mod dims;
+pub mod grid;
+pub mod oscillation_model;
+pub mod output_model;
+pub mod qp;
+pub mod qp_builder;
+pub mod riccati;
+pub mod rti;
+pub mod safety_filter;
+pub mod solver;
+pub mod stand_in_model;
+
+pub use admm_solver::{AdmmSettings, AdmmSolver};
+pub use clarabel_solver::{ClarabelSettings, ClarabelSolver};
+pub use clock::{Clock, ManualClock};
+pub use config::{ConfigError, MpcConfig};
+pub use output_model::{OutputJacobians, OutputModel};
+pub use rti::{CycleInput, CycleOutput, InputError, Mpmca, PlanSource};
+pub use safety_filter::{AxisSetpoint, SafetyFilter};
+pub use solver::{QpSolver, SolveReport, SolveStatus};
+pub use stand_in_model::StandInModel;

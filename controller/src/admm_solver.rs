@@ -1,0 +1,455 @@
+//! The real-time QP solver: ADMM (the OSQP iteration: relaxation, projection, dual update,
+//! residual-balancing ρ) whose equality-constrained subproblem is one Riccati solve, so the
+//! dynamics hold exactly at every iterate and the Hessian is factorised once per QP (again only
+//! when ρ is rebalanced). Warm-started from the shifted previous solution.
+//!
+//! Constraint rows C w ∈ [l, h]: the input box, the state box and the braking rows. ADMM on
+//! min ½w'Hw + h'w + I_dyn(w) + I_[l,h](z), Cw = z:
+//! w̃ = argmin ½w'(H + σI + ρC'C)w + (h − σw + C'(y − ρz))'w  s.t. dynamics   (Riccati)
+//! w⁺ = αw̃ + (1−α)w,  ẑ = αCw̃ + (1−α)z,  z⁺ = Π(ẑ + y/ρ),  y⁺ = y + ρ(ẑ − z⁺).
+
+use std::time::Duration;
+
+use nalgebra::SVector;
+
+use crate::clock::Clock;
+use crate::dims::*;
+use crate::qp::{QpSolution, StageQp};
+use crate::riccati::{HessianShift, Riccati};
+use crate::solver::{QpSolver, SolveReport, SolveStatus};
+
+/// ADMM settings. Defaults are tuned for the real-time path (measured with `cuebench bench mpc`).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AdmmSettings {
+    /// Initial penalty ρ of the first solve; later solves start from the last balanced ρ.
+    pub rho: f64,
+    /// Bounds for the balanced ρ.
+    pub rho_min: f64,
+    /// Upper bound for the balanced ρ.
+    pub rho_max: f64,
+    /// Proximal regularisation σ (tiny; the Riccati subproblem is strictly convex in u anyway).
+    pub sigma: f64,
+    /// Over-relaxation α in (0, 2). Default 1.6 (OSQP's default).
+    pub alpha: f64,
+    /// Absolute tolerance on primal (constraint units) and dual (cost-gradient units) residuals.
+    pub eps_abs: f64,
+    /// Relative tolerance.
+    pub eps_rel: f64,
+    /// Iteration limit per solve.
+    pub max_iterations: usize,
+    /// Residuals are evaluated every this many iterations (and at the limit).
+    pub check_interval: usize,
+    /// ρ is rebalanced (a refactorisation) when the balanced value differs by more than this
+    /// factor from the current one.
+    pub rho_adapt_factor: f64,
+    /// At most this many refactorisations per solve after the first factorisation.
+    pub max_refactorisations: usize,
+}
+
+impl Default for AdmmSettings {
+    fn default() -> Self {
+        Self {
+            rho: 0.1,
+            rho_min: 1e-6,
+            rho_max: 1e6,
+            sigma: 1e-9,
+            alpha: 1.6,
+            eps_abs: 1e-6,
+            eps_rel: 1e-4,
+            max_iterations: 200,
+            check_interval: 5,
+            rho_adapt_factor: 5.0,
+            max_refactorisations: 1,
+        }
+    }
+}
+
+impl AdmmSettings {
+    /// Tight settings for accuracy comparisons (tests against the reference solver).
+    pub fn precise() -> Self {
+        Self {
+            eps_abs: 1e-12,
+            eps_rel: 1e-11,
+            max_iterations: 200_000,
+            check_interval: 10,
+            max_refactorisations: 50,
+            ..Self::default()
+        }
+    }
+}
+
+/// The structure-exploiting ADMM solver. Its storage is sized for the last problem it saw;
+/// solving a problem with the same number of stages allocates nothing.
+#[derive(Clone, Debug)]
+pub struct AdmmSolver {
+    settings: AdmmSettings,
+    rho: f64,
+    riccati: Riccati,
+    shift: HessianShift,
+    mask_x: Vec<StateVector>,
+    mask_u: Vec<InputVector>,
+    mask_b: Vec<SVector<f64, NB>>,
+    z_x: Vec<StateVector>,
+    z_u: Vec<InputVector>,
+    z_b: Vec<SVector<f64, NB>>,
+    lin_x: Vec<StateVector>,
+    lin_u: Vec<InputVector>,
+    xt: Vec<StateVector>,
+    ut: Vec<InputVector>,
+}
+
+fn mask(lo: f64, hi: f64) -> f64 {
+    if lo.is_finite() || hi.is_finite() {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+impl AdmmSolver {
+    /// A solver with `settings`, storage for `n` stages.
+    pub fn new(settings: AdmmSettings, n: usize) -> Self {
+        let rho = settings.rho;
+        let mut s = Self {
+            settings,
+            rho,
+            riccati: Riccati::new(n),
+            shift: HessianShift::zeros(n),
+            mask_x: Vec::new(),
+            mask_u: Vec::new(),
+            mask_b: Vec::new(),
+            z_x: Vec::new(),
+            z_u: Vec::new(),
+            z_b: Vec::new(),
+            lin_x: Vec::new(),
+            lin_u: Vec::new(),
+            xt: Vec::new(),
+            ut: Vec::new(),
+        };
+        s.resize(n);
+        s
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &AdmmSettings {
+        &self.settings
+    }
+
+    /// The current (balanced) penalty ρ.
+    pub fn rho(&self) -> f64 {
+        self.rho
+    }
+
+    fn resize(&mut self, n: usize) {
+        if self.z_u.len() == n && self.riccati.stages() == n {
+            return;
+        }
+        self.riccati = Riccati::new(n);
+        self.shift = HessianShift::zeros(n);
+        self.mask_x = vec![StateVector::zeros(); n + 1];
+        self.mask_u = vec![InputVector::zeros(); n];
+        self.mask_b = vec![SVector::zeros(); n + 1];
+        self.z_x = vec![StateVector::zeros(); n + 1];
+        self.z_u = vec![InputVector::zeros(); n];
+        self.z_b = vec![SVector::zeros(); n + 1];
+        self.lin_x = vec![StateVector::zeros(); n + 1];
+        self.lin_u = vec![InputVector::zeros(); n];
+        self.xt = vec![StateVector::zeros(); n + 1];
+        self.ut = vec![InputVector::zeros(); n];
+    }
+
+    fn set_shift(&mut self) {
+        let (rho, sigma) = (self.rho, self.settings.sigma);
+        for k in 0..self.mask_x.len() {
+            self.shift.x_diag[k] = self.mask_x[k].map(|m| sigma + rho * m);
+            self.shift.brake_weight[k] = self.mask_b[k] * rho;
+        }
+        for k in 0..self.mask_u.len() {
+            self.shift.u_diag[k] = self.mask_u[k].map(|m| sigma + rho * m);
+        }
+    }
+
+    /// Masks of the rows with at least one finite bound; returns false if a bound pair is
+    /// inverted (an infeasible box).
+    fn set_masks(&mut self, qp: &StageQp) -> bool {
+        let n = qp.stages();
+        let mut ok = true;
+        for k in 0..n {
+            for i in 0..NU {
+                let (lo, hi) = (qp.u_lo[k][i], qp.u_hi[k][i]);
+                ok &= lo <= hi;
+                self.mask_u[k][i] = mask(lo, hi);
+            }
+        }
+        self.mask_x[0] = StateVector::zeros();
+        self.mask_b[0] = SVector::zeros();
+        for k in 1..=n {
+            let s = &qp.state[k];
+            for i in 0..NX {
+                ok &= s.lo[i] <= s.hi[i];
+                self.mask_x[k][i] = mask(s.lo[i], s.hi[i]);
+            }
+            for j in 0..NB {
+                self.mask_b[k][j] = mask(f64::NEG_INFINITY, s.brake[j].upper);
+            }
+        }
+        ok
+    }
+
+    /// z = Π(Cw) for a warm start; zero duals on unused rows.
+    fn init_z(&mut self, qp: &StageQp, sol: &mut QpSolution) {
+        let n = qp.stages();
+        for k in 0..n {
+            for i in 0..NU {
+                self.z_u[k][i] = sol.u[k][i].clamp(qp.u_lo[k][i], qp.u_hi[k][i]);
+                sol.dual_u[k][i] *= self.mask_u[k][i];
+            }
+        }
+        for k in 1..=n {
+            let s = &qp.state[k];
+            for i in 0..NX {
+                self.z_x[k][i] = sol.x[k][i].clamp(s.lo[i], s.hi[i]);
+                sol.dual_x[k][i] *= self.mask_x[k][i];
+            }
+            for j in 0..NB {
+                self.z_b[k][j] = s.brake[j].eval(j, &sol.x[k]).min(s.brake[j].upper);
+                sol.dual_brake[k][j] *= self.mask_b[k][j];
+            }
+        }
+    }
+
+    /// Residuals at the current iterate: (primal, primal scale, dual, dual scale).
+    fn residuals(&self, qp: &StageQp, sol: &QpSolution) -> (f64, f64, f64, f64) {
+        let n = qp.stages();
+        let (mut prim, mut prim_scale) = (0.0_f64, 0.0_f64);
+        for k in 0..n {
+            for i in 0..NU {
+                if self.mask_u[k][i] != 0.0 {
+                    prim = prim.max((sol.u[k][i] - self.z_u[k][i]).abs());
+                    prim_scale = prim_scale.max(sol.u[k][i].abs()).max(self.z_u[k][i].abs());
+                }
+            }
+        }
+        for k in 1..=n {
+            let s = &qp.state[k];
+            for i in 0..NX {
+                if self.mask_x[k][i] != 0.0 {
+                    prim = prim.max((sol.x[k][i] - self.z_x[k][i]).abs());
+                    prim_scale = prim_scale.max(sol.x[k][i].abs()).max(self.z_x[k][i].abs());
+                }
+            }
+            for j in 0..NB {
+                if self.mask_b[k][j] != 0.0 {
+                    let cw = s.brake[j].eval(j, &sol.x[k]);
+                    prim = prim.max((cw - self.z_b[k][j]).abs());
+                    prim_scale = prim_scale.max(cw.abs()).max(self.z_b[k][j].abs());
+                }
+            }
+        }
+        // Dual residual: input stationarity with the dynamics multipliers from the adjoint pass
+        // (which makes the state stationarity exact).
+        let (mut dual, mut dual_scale) = (0.0_f64, 0.0_f64);
+        let xn = &sol.x[n];
+        let mut nu = qp.terminal_q * xn + qp.terminal_qv + self.ct_x(qp, sol, n);
+        for k in (0..n).rev() {
+            let c = &qp.cost[k];
+            let (x, u) = (&sol.x[k], &sol.u[k]);
+            let grad_u = c.s.tr_mul(x) + c.r * u + c.rv;
+            let cty = sol.dual_u[k];
+            let ru = grad_u + cty + qp.dynamics[k].bt_mul(&nu);
+            dual = dual.max(ru.amax());
+            dual_scale = dual_scale.max(grad_u.amax()).max(cty.amax());
+            if k > 0 {
+                nu = c.q * x + c.s * u + c.qv + self.ct_x(qp, sol, k) + qp.dynamics[k].at_mul(&nu);
+            }
+        }
+        (prim, prim_scale, dual, dual_scale)
+    }
+
+    /// C_x' y of state k (box and braking rows).
+    fn ct_x(&self, qp: &StageQp, sol: &QpSolution, k: usize) -> StateVector {
+        let mut v = sol.dual_x[k];
+        let s = &qp.state[k];
+        for j in 0..NB {
+            let yj = sol.dual_brake[k][j];
+            if yj != 0.0 {
+                let i = j / 2;
+                v[i] += s.brake[j].coef_q * yj;
+                v[IV + i] += s.brake[j].coef_v * yj;
+            }
+        }
+        v
+    }
+
+    fn data_finite(qp: &StageQp) -> bool {
+        let fin = |s: &[f64]| s.iter().all(|v| v.is_finite());
+        fin(qp.x0.as_slice())
+            && fin(qp.terminal_q.as_slice())
+            && fin(qp.terminal_qv.as_slice())
+            && qp.cost.iter().all(|c| {
+                fin(c.q.as_slice())
+                    && fin(c.s.as_slice())
+                    && fin(c.r.as_slice())
+                    && fin(c.qv.as_slice())
+                    && fin(c.rv.as_slice())
+            })
+            && qp.dynamics.iter().all(|d| {
+                d.dt.is_finite()
+                    && fin(d.a_om.as_slice())
+                    && fin(d.b_om.as_slice())
+                    && fin(d.c_om.as_slice())
+            })
+    }
+}
+
+impl QpSolver for AdmmSolver {
+    fn name(&self) -> &'static str {
+        "admm-riccati"
+    }
+
+    fn solve(
+        &mut self,
+        qp: &StageQp,
+        sol: &mut QpSolution,
+        clock: &dyn Clock,
+        budget: Option<Duration>,
+    ) -> SolveReport {
+        let start = clock.now();
+        let n = qp.stages();
+        self.resize(n);
+        let mut report = SolveReport {
+            status: SolveStatus::NonFinite,
+            iterations: 0,
+            factorisations: 0,
+            solve_time: Duration::ZERO,
+            primal_residual: f64::NAN,
+            dual_residual: f64::NAN,
+        };
+        let finish = |mut r: SolveReport, status| {
+            r.status = status;
+            r.solve_time = clock.now().saturating_sub(start);
+            r
+        };
+        if sol.stages() != n {
+            return finish(report, SolveStatus::NonFinite);
+        }
+        if !Self::data_finite(qp) {
+            return finish(report, SolveStatus::NonFinite);
+        }
+        if !self.set_masks(qp) {
+            return finish(report, SolveStatus::Infeasible);
+        }
+        if !sol.is_finite() {
+            *sol = QpSolution::zeros(n);
+        }
+        sol.x[0] = qp.x0;
+        self.init_z(qp, sol);
+        self.set_shift();
+        if self.riccati.factor(qp, &self.shift).is_err() {
+            return finish(report, SolveStatus::NonFinite);
+        }
+        report.factorisations = 1;
+        let st = self.settings.clone();
+        let alpha = st.alpha;
+        let over_budget = |now: Duration| budget.is_some_and(|b| now.saturating_sub(start) >= b);
+        for iter in 1..=st.max_iterations {
+            report.iterations = iter;
+            let rho = self.rho;
+            // Linear terms of the subproblem: −σw + C'(y − ρz).
+            for k in 0..n {
+                self.lin_u[k] = -sol.u[k] * st.sigma
+                    + (sol.dual_u[k] - self.z_u[k] * rho).component_mul(&self.mask_u[k]);
+            }
+            self.lin_x[0] = StateVector::zeros();
+            for k in 1..=n {
+                let mut l = -sol.x[k] * st.sigma
+                    + (sol.dual_x[k] - self.z_x[k] * rho).component_mul(&self.mask_x[k]);
+                let s = &qp.state[k];
+                for j in 0..NB {
+                    if self.mask_b[k][j] != 0.0 {
+                        let a = sol.dual_brake[k][j] - rho * self.z_b[k][j];
+                        let i = j / 2;
+                        l[i] += s.brake[j].coef_q * a;
+                        l[IV + i] += s.brake[j].coef_v * a;
+                    }
+                }
+                self.lin_x[k] = l;
+            }
+            self.riccati
+                .solve(qp, &self.lin_x, &self.lin_u, &mut self.xt, &mut self.ut);
+            // Relaxation, projection and dual update.
+            for k in 0..n {
+                let ut = self.ut[k];
+                for i in 0..NU {
+                    if self.mask_u[k][i] != 0.0 {
+                        let zh = alpha * ut[i] + (1.0 - alpha) * self.z_u[k][i];
+                        let y = sol.dual_u[k][i];
+                        let zn = (zh + y / rho).clamp(qp.u_lo[k][i], qp.u_hi[k][i]);
+                        sol.dual_u[k][i] = y + rho * (zh - zn);
+                        self.z_u[k][i] = zn;
+                    }
+                }
+                sol.u[k] = ut * alpha + sol.u[k] * (1.0 - alpha);
+            }
+            for k in 1..=n {
+                let xt = self.xt[k];
+                let s = &qp.state[k];
+                for i in 0..NX {
+                    if self.mask_x[k][i] != 0.0 {
+                        let zh = alpha * xt[i] + (1.0 - alpha) * self.z_x[k][i];
+                        let y = sol.dual_x[k][i];
+                        let zn = (zh + y / rho).clamp(s.lo[i], s.hi[i]);
+                        sol.dual_x[k][i] = y + rho * (zh - zn);
+                        self.z_x[k][i] = zn;
+                    }
+                }
+                for j in 0..NB {
+                    if self.mask_b[k][j] != 0.0 {
+                        let cw = s.brake[j].eval(j, &xt);
+                        let zh = alpha * cw + (1.0 - alpha) * self.z_b[k][j];
+                        let y = sol.dual_brake[k][j];
+                        let zn = (zh + y / rho).min(s.brake[j].upper);
+                        sol.dual_brake[k][j] = y + rho * (zh - zn);
+                        self.z_b[k][j] = zn;
+                    }
+                }
+                sol.x[k] = xt * alpha + sol.x[k] * (1.0 - alpha);
+            }
+            if iter % st.check_interval == 0 || iter == st.max_iterations {
+                let (prim, prim_scale, dual, dual_scale) = self.residuals(qp, sol);
+                report.primal_residual = prim;
+                report.dual_residual = dual;
+                if !(prim.is_finite() && dual.is_finite()) {
+                    return finish(report, SolveStatus::NonFinite);
+                }
+                let prim_ok = prim <= st.eps_abs + st.eps_rel * prim_scale;
+                let dual_ok = dual <= st.eps_abs + st.eps_rel * dual_scale;
+                if prim_ok && dual_ok {
+                    return finish(report, SolveStatus::Converged);
+                }
+                // Residual balancing (OSQP's rule).
+                let pr = prim / prim_scale.max(1e-30);
+                let dr = dual / dual_scale.max(1e-30);
+                if report.factorisations <= st.max_refactorisations && dr > 0.0 && pr > 0.0 {
+                    let rho_new = (rho * (pr / dr).sqrt()).clamp(st.rho_min, st.rho_max);
+                    if rho_new > rho * st.rho_adapt_factor || rho_new < rho / st.rho_adapt_factor {
+                        if over_budget(clock.now()) {
+                            return finish(report, SolveStatus::OutOfTime);
+                        }
+                        self.rho = rho_new;
+                        self.set_shift();
+                        if self.riccati.factor(qp, &self.shift).is_err() {
+                            return finish(report, SolveStatus::NonFinite);
+                        }
+                        report.factorisations += 1;
+                    }
+                }
+            }
+            if over_budget(clock.now()) {
+                return finish(report, SolveStatus::OutOfTime);
+            }
+        }
+        finish(report, SolveStatus::IterationLimit)
+    }
+}

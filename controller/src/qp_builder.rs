@@ -1,0 +1,218 @@
+//! Builds the cycle's [`StageQp`] in place from a linearisation trajectory: the linearised
+//! output of eq. (8), the OM augmentation (13)–(15), the axis bounds and the linearised braking
+//! constraint. No allocation per cycle.
+
+use nalgebra::SMatrix;
+
+use crate::config::MpcConfig;
+use crate::dims::*;
+use crate::grid::TimeGrid;
+use crate::oscillation_model::DiscreteOm;
+use crate::output_model::OutputJacobians;
+use crate::qp::{BrakeRow, StageQp};
+
+/// Constant data derived once from the configuration.
+#[derive(Clone, Debug)]
+pub struct QpBuilder {
+    /// Time grid.
+    pub grid: TimeGrid,
+    /// Discrete OM per stage (steps may differ on a non-uniform grid).
+    pub om: Vec<DiscreteOm>,
+    wy: OutputVector,
+    wu: InputVector,
+    wx: StateVector,
+    wxn: StateVector,
+    neutral: StateVector,
+    x_lo: StateVector,
+    x_hi: StateVector,
+    u_max: InputVector,
+    brake_accel: AxisVector,
+    brake_floor: AxisVector,
+}
+
+/// The linearised output of one stage: y ≈ jx·x + ju·u + e (kinematic, before the OM).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearOutput {
+    /// ∂y/∂x (the OM columns are zero).
+    pub jx: SMatrix<f64, NY, NX>,
+    /// ∂y/∂u.
+    pub ju: SMatrix<f64, NY, NU>,
+    /// Affine term.
+    pub e: OutputVector,
+}
+
+impl LinearOutput {
+    /// The linearisation of `jac` taken at (x̄, ū).
+    pub fn new(jac: &OutputJacobians, x: &StateVector, u: &InputVector) -> Self {
+        let mut jx = SMatrix::<f64, NY, NX>::zeros();
+        jx.fixed_columns_mut::<N_AXES>(0).copy_from(&jac.dy_dq);
+        jx.fixed_columns_mut::<N_AXES>(IV).copy_from(&jac.dy_dqd);
+        let ju = jac.dy_dqdd;
+        let e = jac.y - jx * x - ju * u;
+        Self { jx, ju, e }
+    }
+
+    /// The linearised kinematic output at (x, u).
+    pub fn eval(&self, x: &StateVector, u: &InputVector) -> OutputVector {
+        self.jx * x + self.ju * u + self.e
+    }
+}
+
+impl QpBuilder {
+    /// Derives the constant data of a validated configuration.
+    pub fn new(config: &MpcConfig) -> Self {
+        let grid = TimeGrid::new(config);
+        let om = grid
+            .dt
+            .iter()
+            .map(|dt| DiscreteOm::new(&config.oscillation_model, *dt))
+            .collect();
+        let w = &config.weights;
+        let sq = |v: f64| v * v;
+        let mut wx = StateVector::zeros();
+        let mut wxn = StateVector::zeros();
+        let mut neutral = StateVector::zeros();
+        for i in 0..2 * N_AXES {
+            wx[i] = sq(w.state[i]);
+            wxn[i] = sq(w.terminal[i]);
+            neutral[i] = config.neutral[i];
+        }
+        let l = &config.limits;
+        let mut x_lo = StateVector::repeat(f64::NEG_INFINITY);
+        let mut x_hi = StateVector::repeat(f64::INFINITY);
+        for i in 0..N_AXES {
+            x_lo[i] = l.position_min[i];
+            x_hi[i] = l.position_max[i];
+            x_lo[IV + i] = -l.velocity_max[i];
+            x_hi[IV + i] = l.velocity_max[i];
+        }
+        Self {
+            grid,
+            om,
+            wy: OutputVector::from_iterator(w.output.iter().map(|v| sq(*v))),
+            wu: InputVector::from_iterator(w.input.iter().map(|v| sq(*v))),
+            wx,
+            wxn,
+            neutral,
+            x_lo,
+            x_hi,
+            u_max: InputVector::from_column_slice(&l.acceleration_max),
+            brake_accel: AxisVector::from_column_slice(&l.acceleration_max)
+                * config.braking.acceleration_fraction,
+            brake_floor: AxisVector::from_column_slice(&l.velocity_max)
+                * config.braking.velocity_floor_fraction,
+        }
+    }
+
+    /// Number of stages.
+    pub fn stages(&self) -> usize {
+        self.grid.stages()
+    }
+
+    /// The OM-augmented output y_o of eq. (14) at stage k from the kinematic linearisation:
+    /// returns (Cy, Dy, ey) with y_o ≈ Cy x + Dy u + ey.
+    pub fn om_output(
+        &self,
+        k: usize,
+        lin: &LinearOutput,
+    ) -> (SMatrix<f64, NY, NX>, SMatrix<f64, NY, NU>, OutputVector) {
+        let om = &self.om[k];
+        let mut cy = lin.jx;
+        let mut dy = lin.ju;
+        let mut ey = lin.e;
+        let jf = om.d * lin.jx.fixed_rows::<3>(0);
+        cy.fixed_rows_mut::<3>(0).copy_from(&jf);
+        let mut co = cy.fixed_view_mut::<3, N_OM>(0, IO);
+        co += om.c;
+        let df = om.d * lin.ju.fixed_rows::<3>(0);
+        dy.fixed_rows_mut::<3>(0).copy_from(&df);
+        let ef = om.d * lin.e.fixed_rows::<3>(0);
+        ey.fixed_rows_mut::<3>(0).copy_from(&ef);
+        (cy, dy, ey)
+    }
+
+    /// Fills `qp` for initial state `x0`, linearisation points `x_lin` (k = 0..N) / `u_lin`
+    /// (k = 0..N−1) with their output linearisations `lin` (k = 0..N−1), and the reference on
+    /// the grid `reference` (k = 0..N−1).
+    pub fn build(
+        &self,
+        qp: &mut StageQp,
+        x0: &StateVector,
+        x_lin: &[StateVector],
+        lin: &[LinearOutput],
+        reference: &[OutputVector],
+    ) {
+        let n = self.stages();
+        qp.x0 = *x0;
+        for k in 0..n {
+            let w2 = 2.0 * self.grid.weight[k];
+            let om = &self.om[k];
+            let l = &lin[k];
+            // Dynamics (13): o⁺ = Ao o + Bo f, f linearised.
+            let d = &mut qp.dynamics[k];
+            d.dt = self.grid.dt[k];
+            d.a_om = om.b * l.jx.fixed_rows::<3>(0);
+            let mut ao = d.a_om.fixed_columns_mut::<N_OM>(IO);
+            ao += om.a;
+            d.b_om = om.b * l.ju.fixed_rows::<3>(0);
+            d.c_om = om.b * l.e.fixed_rows::<3>(0);
+            // Cost (8) with the OM output (14).
+            let (cy, dy, ey) = self.om_output(k, l);
+            let mut cyw = cy.transpose();
+            let mut dyw = dy.transpose();
+            for j in 0..NY {
+                let wj = self.wy[j] * w2;
+                cyw.column_mut(j).scale_mut(wj);
+                dyw.column_mut(j).scale_mut(wj);
+            }
+            let err = ey - reference[k];
+            let c = &mut qp.cost[k];
+            c.q = cyw * cy;
+            c.s = cyw * dy;
+            c.r = dyw * dy;
+            c.qv = cyw * err;
+            c.rv = dyw * err;
+            for i in 0..NX {
+                c.q[(i, i)] += w2 * self.wx[i];
+                c.qv[i] -= w2 * self.wx[i] * self.neutral[i];
+            }
+            for i in 0..NU {
+                c.r[(i, i)] += w2 * self.wu[i];
+            }
+            qp.u_lo[k] = -self.u_max;
+            qp.u_hi[k] = self.u_max;
+        }
+        qp.terminal_q = StateMatrix::from_diagonal(&(self.wxn * 2.0));
+        qp.terminal_qv = -(self.wxn.component_mul(&self.neutral)) * 2.0;
+        for (s, xl) in qp.state.iter_mut().zip(x_lin.iter()).skip(1) {
+            s.lo = self.x_lo;
+            s.hi = self.x_hi;
+            for i in 0..N_AXES {
+                s.brake[2 * i] = BrakeRow::INACTIVE;
+                s.brake[2 * i + 1] = BrakeRow::INACTIVE;
+                if !self.x_hi[i].is_finite() {
+                    continue;
+                }
+                let a = self.brake_accel[i];
+                let v = xl[IV + i];
+                s.brake[2 * i] = tangent(a, v.max(self.brake_floor[i]), self.x_hi[i], 1.0);
+                s.brake[2 * i + 1] = tangent(a, (-v).max(self.brake_floor[i]), self.x_lo[i], -1.0);
+            }
+        }
+    }
+}
+
+/// Supporting half-space of the convex braking set {σv ≤ √(2a·σ(limit − q))} (σ = +1 towards
+/// the upper limit, −1 towards the lower) at the boundary point with speed `s` > 0:
+/// 2s·σv + 2a·σq ≤ 2a·σ·limit + s², normalised to a unit-norm row.
+fn tangent(a: f64, s: f64, limit: f64, sigma: f64) -> BrakeRow {
+    let coef_q = 2.0 * a * sigma;
+    let coef_v = 2.0 * s * sigma;
+    let upper = 2.0 * a * sigma * limit + s * s;
+    let norm = (coef_q * coef_q + coef_v * coef_v).sqrt();
+    BrakeRow {
+        coef_q: coef_q / norm,
+        coef_v: coef_v / norm,
+        upper: upper / norm,
+    }
+}

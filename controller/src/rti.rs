@@ -1,0 +1,397 @@
+//! The MPMCA: real-time iteration (RTI) of the nonlinear MPC (7)–(8). Each cycle: shift the last
+//! plan, roll it out from the measured state through the nonlinear output model, linearise along
+//! it, build the QP in place, solve it once, send the first step through the safety filter.
+//! On anything but a converged solve the controller follows the shifted previous plan and, after
+//! `fallback.cycles_before_braking` failed cycles in a row, brakes every axis to rest.
+
+use std::time::Duration;
+
+use serde::Serialize;
+
+use crate::clock::Clock;
+use crate::config::{ConfigError, MpcConfig};
+use crate::dims::*;
+use crate::output_model::OutputModel;
+use crate::qp::{QpSolution, StageQp};
+use crate::qp_builder::{LinearOutput, QpBuilder};
+use crate::safety_filter::{AxisSetpoint, SafetyFilter};
+use crate::solver::{QpSolver, SolveReport, SolveStatus};
+
+/// What one cycle needs from outside.
+#[derive(Clone, Copy, Debug)]
+pub struct CycleInput<'a> {
+    /// Measured axis positions q (m, rad).
+    pub position: AxisVector,
+    /// Measured axis velocities q̇ (m/s, rad/s).
+    pub velocity: AxisVector,
+    /// Current reference ŷ = [f̂; ω̂] in H (m/s², rad/s); used for stage 0.
+    pub reference: OutputVector,
+    /// Predicted reference ŷp: `horizon_steps` samples at t + k·cycle_time, k = 0.. (sample 0
+    /// is replaced by `reference`). Interpolated linearly onto a non-uniform grid.
+    pub reference_prediction: &'a [OutputVector],
+}
+
+/// Where the applied step came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+pub enum PlanSource {
+    /// This cycle's converged QP solution.
+    Solved,
+    /// The shifted previous plan (the solve failed).
+    ShiftedPlan,
+    /// The braking plan (too many failed cycles, or an unstoppable measured state).
+    Braking,
+}
+
+/// What one cycle produces. Vectors are allocated once.
+#[derive(Clone, Debug)]
+pub struct CycleOutput {
+    /// The axis set-point to send (always finite and inside the limits).
+    pub setpoint: AxisSetpoint,
+    /// Source of the applied step.
+    pub source: PlanSource,
+    /// The solver's report for this cycle (status `Infeasible` without a solve when the
+    /// measured state could not stop inside its limits, `NonFinite` for a non-finite input).
+    pub report: SolveReport,
+    /// Consecutive failed cycles including this one (0 after a converged solve).
+    pub failed_cycles: usize,
+    /// Axes the safety filter had to change in this set-point.
+    pub filtered_axes: usize,
+    /// Expected kinematic output y^e on the grid, k = 0..N−1 (H frame, m/s², rad/s).
+    pub output_expected: Vec<OutputVector>,
+    /// Expected output through the OM, y_o of eq. (14): what the cost tracks.
+    pub output_expected_om: Vec<OutputVector>,
+    /// OM state estimate after this step (propagated with the applied step).
+    pub om_state: OmVector,
+    /// Time of the whole cycle by the injected clock.
+    pub cycle_time: Duration,
+}
+
+/// A wrong-sized input (a wiring error, not a runtime condition).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum InputError {
+    /// `reference_prediction` does not hold `horizon_steps` samples.
+    #[error(
+        "reference prediction has {got} samples, the MPC config needs horizon_steps = {expected}"
+    )]
+    ReferenceLength {
+        /// Expected length.
+        expected: usize,
+        /// Given length.
+        got: usize,
+    },
+}
+
+/// The controller. `M` is the kinematic output model (the CMS, or a stand-in).
+pub struct Mpmca<M: OutputModel> {
+    config: MpcConfig,
+    builder: QpBuilder,
+    model: M,
+    solver: Box<dyn QpSolver + Send>,
+    safety: SafetyFilter,
+    qp: StageQp,
+    plan: QpSolution,
+    work: QpSolution,
+    lin: Vec<LinearOutput>,
+    reference: Vec<OutputVector>,
+    om_state: OmVector,
+    failed_cycles: usize,
+    output: CycleOutput,
+}
+
+impl<M: OutputModel> Mpmca<M> {
+    /// A controller at rest at `position` (zero velocity, OM in steady state), with an all-zero
+    /// plan. Fails with the first invalid configuration field.
+    pub fn new(
+        config: MpcConfig,
+        model: M,
+        solver: Box<dyn QpSolver + Send>,
+        position: AxisVector,
+    ) -> Result<Self, ConfigError> {
+        config.validate()?;
+        let builder = QpBuilder::new(&config);
+        let n = builder.stages();
+        let safety = SafetyFilter::new(&config.limits);
+        let jac = model.output_jacobians(&position, &AxisVector::zeros(), &AxisVector::zeros());
+        let om_state = builder.om[0].steady_state(&jac.y.fixed_rows::<3>(0).into_owned());
+        let report = SolveReport {
+            status: SolveStatus::Converged,
+            iterations: 0,
+            factorisations: 0,
+            solve_time: Duration::ZERO,
+            primal_residual: 0.0,
+            dual_residual: 0.0,
+        };
+        let mut plan = QpSolution::zeros(n);
+        for x in plan.x.iter_mut() {
+            x.fixed_rows_mut::<N_AXES>(0).copy_from(&position);
+            x.fixed_rows_mut::<N_OM>(IO).copy_from(&om_state);
+        }
+        let zero_lin = LinearOutput::new(&jac, &StateVector::zeros(), &InputVector::zeros());
+        Ok(Self {
+            builder,
+            model,
+            solver,
+            safety,
+            qp: StageQp::zeros(n),
+            work: plan.clone(),
+            plan,
+            lin: vec![zero_lin; n],
+            reference: vec![OutputVector::zeros(); n],
+            om_state,
+            failed_cycles: 0,
+            output: CycleOutput {
+                setpoint: AxisSetpoint {
+                    position: position.into(),
+                    velocity: [0.0; N_AXES],
+                    acceleration: [0.0; N_AXES],
+                },
+                source: PlanSource::Solved,
+                report,
+                failed_cycles: 0,
+                filtered_axes: 0,
+                output_expected: vec![OutputVector::zeros(); n],
+                output_expected_om: vec![OutputVector::zeros(); n],
+                om_state,
+                cycle_time: Duration::ZERO,
+            },
+            config,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &MpcConfig {
+        &self.config
+    }
+
+    /// The QP builder (grid, OM per stage).
+    pub fn builder(&self) -> &QpBuilder {
+        &self.builder
+    }
+
+    /// The last QP built (for recording and for comparing solvers on the same problem).
+    pub fn last_qp(&self) -> &StageQp {
+        &self.qp
+    }
+
+    /// The plan currently followed (last converged solution, shifted on failures).
+    pub fn plan(&self) -> &QpSolution {
+        &self.plan
+    }
+
+    /// The OM state estimate.
+    pub fn om_state(&self) -> &OmVector {
+        &self.om_state
+    }
+
+    /// The kinematic model.
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
+    /// Plan index whose interval contains time `t` (s) on the grid (last stage beyond it).
+    fn stage_at(&self, t: f64, start: usize) -> usize {
+        let time = &self.builder.grid.time;
+        let n = self.builder.stages();
+        let mut j = start;
+        while j + 1 < n && time[j + 1] <= t + 1e-12 {
+            j += 1;
+        }
+        j
+    }
+
+    /// Reference on the grid from ŷ and ŷp.
+    fn fill_reference(&mut self, input: &CycleInput) {
+        let grid = &self.builder.grid;
+        let dt0 = self.config.cycle_time;
+        let pred = input.reference_prediction;
+        let last = pred.len() - 1;
+        for k in 0..grid.stages() {
+            self.reference[k] = if k == 0 {
+                input.reference
+            } else if grid.is_uniform() {
+                pred[k.min(last)]
+            } else {
+                let tau = grid.time[k] / dt0;
+                let i0 = (tau.floor() as usize).min(last);
+                let i1 = (i0 + 1).min(last);
+                let s = (tau - i0 as f64).clamp(0.0, 1.0);
+                pred[i0] * (1.0 - s) + pred[i1] * s
+            };
+        }
+    }
+
+    /// Shifts the plan into `work` (inputs and duals) for the new cycle.
+    fn shift_plan(&mut self) {
+        let n = self.builder.stages();
+        let dt0 = self.config.cycle_time;
+        let mut j = 0;
+        for k in 0..n {
+            j = self.stage_at(self.builder.grid.time[k] + dt0, j);
+            self.work.u[k] = self.plan.u[j];
+            self.work.dual_u[k] = self.plan.dual_u[j];
+            self.work.dual_x[k + 1] = self.plan.dual_x[(j + 1).min(n)];
+            self.work.dual_brake[k + 1] = self.plan.dual_brake[(j + 1).min(n)];
+        }
+    }
+
+    /// Rolls `work.u` out from `x0` through the exact double integrator and the nonlinear
+    /// output model into the OM, storing states in `work.x` and linearisations in `lin`.
+    /// With `braking`, the inputs are replaced by the braking acceleration on the way.
+    fn rollout(&mut self, x0: &StateVector, braking: bool) {
+        let n = self.builder.stages();
+        self.work.x[0] = *x0;
+        for k in 0..n {
+            let x = self.work.x[k];
+            let q = x.fixed_rows::<N_AXES>(0).into_owned();
+            let v = x.fixed_rows::<N_AXES>(IV).into_owned();
+            let dt = self.builder.grid.dt[k];
+            if braking {
+                self.work.u[k] = self.safety.braking_acceleration(&v, dt);
+            }
+            let u = self.work.u[k];
+            let jac = self.model.output_jacobians(&q, &v, &u);
+            self.lin[k] = LinearOutput::new(&jac, &x, &u);
+            let om = &self.builder.om[k];
+            let o = x.fixed_rows::<N_OM>(IO).into_owned();
+            let o_next = om.a * o + om.b * jac.y.fixed_rows::<3>(0);
+            let mut next = StateVector::zeros();
+            for i in 0..N_AXES {
+                next[i] = q[i] + dt * v[i] + 0.5 * dt * dt * u[i];
+                next[IV + i] = v[i] + dt * u[i];
+            }
+            next.fixed_rows_mut::<N_OM>(IO).copy_from(&o_next);
+            self.work.x[k + 1] = next;
+        }
+    }
+
+    /// One control cycle. `budget` limits the QP solve's wall time (by `clock`).
+    pub fn step(
+        &mut self,
+        input: &CycleInput,
+        clock: &dyn Clock,
+        budget: Option<Duration>,
+    ) -> Result<&CycleOutput, InputError> {
+        let start = clock.now();
+        let n_ref = self.config.horizon_steps;
+        if input.reference_prediction.len() != n_ref {
+            return Err(InputError::ReferenceLength {
+                expected: n_ref,
+                got: input.reference_prediction.len(),
+            });
+        }
+        let n = self.builder.stages();
+        let dt0 = self.config.cycle_time;
+        let measured_finite = input
+            .position
+            .iter()
+            .chain(input.velocity.iter())
+            .all(|v| v.is_finite());
+        let reference_finite = input.reference.iter().all(|v| v.is_finite())
+            && input
+                .reference_prediction
+                .iter()
+                .all(|y| y.iter().all(|v| v.is_finite()));
+        // Initial state: measurement and OM estimate (the plan's prediction if not finite).
+        let (q0, v0) = if measured_finite {
+            (input.position, input.velocity)
+        } else {
+            let x1 = self.plan.x[1.min(n)];
+            (
+                x1.fixed_rows::<N_AXES>(0).into_owned(),
+                x1.fixed_rows::<N_AXES>(IV).into_owned(),
+            )
+        };
+        let mut x0 = StateVector::zeros();
+        x0.fixed_rows_mut::<N_AXES>(0).copy_from(&q0);
+        x0.fixed_rows_mut::<N_AXES>(IV).copy_from(&v0);
+        x0.fixed_rows_mut::<N_OM>(IO).copy_from(&self.om_state);
+        let stoppable = self.safety.violation(&q0, &v0) <= 1e-9;
+
+        self.shift_plan();
+        self.rollout(&x0, false);
+        let mut report = SolveReport {
+            status: SolveStatus::NonFinite,
+            iterations: 0,
+            factorisations: 0,
+            solve_time: Duration::ZERO,
+            primal_residual: f64::NAN,
+            dual_residual: f64::NAN,
+        };
+        if !stoppable && measured_finite {
+            report.status = SolveStatus::Infeasible;
+        }
+        if measured_finite && reference_finite && stoppable {
+            self.fill_reference(input);
+            self.builder
+                .build(&mut self.qp, &x0, &self.work.x, &self.lin, &self.reference);
+            // Keep the rolled-out shifted plan in `plan` in case the solve fails.
+            self.plan.x.copy_from_slice(&self.work.x);
+            self.plan.u.copy_from_slice(&self.work.u);
+            report = self.solver.solve(&self.qp, &mut self.work, clock, budget);
+        } else {
+            self.plan.x.copy_from_slice(&self.work.x);
+            self.plan.u.copy_from_slice(&self.work.u);
+        }
+        let converged = report.status == SolveStatus::Converged && self.work.is_finite();
+        let source = if converged {
+            self.failed_cycles = 0;
+            std::mem::swap(&mut self.plan, &mut self.work);
+            PlanSource::Solved
+        } else {
+            self.failed_cycles += 1;
+            if self.failed_cycles <= self.config.fallback.cycles_before_braking && stoppable {
+                // `plan` holds the shifted previous plan rolled out from x0.
+                PlanSource::ShiftedPlan
+            } else {
+                self.rollout(&x0, true);
+                self.plan.x.copy_from_slice(&self.work.x);
+                self.plan.u.copy_from_slice(&self.work.u);
+                PlanSource::Braking
+            }
+        };
+        if source != PlanSource::Solved {
+            // Duals of a failed solve are not a useful warm start.
+            for d in self.plan.dual_u.iter_mut() {
+                *d = InputVector::zeros();
+            }
+            for d in self.plan.dual_x.iter_mut() {
+                *d = StateVector::zeros();
+            }
+            for d in self.plan.dual_brake.iter_mut() {
+                *d = nalgebra::SVector::zeros();
+            }
+        }
+        // First step through the safety filter.
+        let (setpoint, filtered) = self.safety.filter(&q0, &v0, &self.plan.u[0], dt0);
+        let applied = AxisVector::from(setpoint.acceleration);
+        self.plan.u[0] = applied;
+        // OM estimate with the applied step and the exact output.
+        let jac0 = self.model.output_jacobians(&q0, &v0, &applied);
+        let om = &self.builder.om[0];
+        self.om_state = om.a * self.om_state + om.b * jac0.y.fixed_rows::<3>(0);
+        // Expected outputs along the plan.
+        for k in 0..n {
+            let (x, u) = (&self.plan.x[k], &self.plan.u[k]);
+            let y = if k == 0 {
+                jac0.y
+            } else {
+                self.lin[k].eval(x, u)
+            };
+            let omk = &self.builder.om[k];
+            let o = x.fixed_rows::<N_OM>(IO);
+            let f_om = omk.c * o + omk.d * y.fixed_rows::<3>(0);
+            let mut y_om = y;
+            y_om.fixed_rows_mut::<3>(0).copy_from(&f_om);
+            self.output.output_expected[k] = y;
+            self.output.output_expected_om[k] = y_om;
+        }
+        self.output.setpoint = setpoint;
+        self.output.source = source;
+        self.output.report = report;
+        self.output.failed_cycles = self.failed_cycles;
+        self.output.filtered_axes = filtered;
+        self.output.om_state = self.om_state;
+        self.output.cycle_time = clock.now().saturating_sub(start);
+        Ok(&self.output)
+    }
+}

@@ -1,0 +1,133 @@
+//! The last guard before a set-point leaves the controller: axis limits, the braking
+//! ("stoppability") condition q̇² ≤ 2·a_max·(distance to the limit), and the braking plan.
+
+use serde::Serialize;
+
+use crate::config::AxisLimits;
+use crate::dims::*;
+
+/// The set-point of one cycle: the state reached after one step and the acceleration applied
+/// during it (SI, axis order rail, A1..A6, cabin).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct AxisSetpoint {
+    /// Axis positions at the end of the step (m, rad).
+    pub position: [f64; N_AXES],
+    /// Axis velocities at the end of the step (m/s, rad/s).
+    pub velocity: [f64; N_AXES],
+    /// Axis accelerations during the step (m/s², rad/s²).
+    pub acceleration: [f64; N_AXES],
+}
+
+/// Limits used by the filter, in the units of [`AxisLimits`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct SafetyFilter {
+    position_min: AxisVector,
+    position_max: AxisVector,
+    velocity_max: AxisVector,
+    acceleration_max: AxisVector,
+}
+
+impl SafetyFilter {
+    /// The filter for `limits`.
+    pub fn new(limits: &AxisLimits) -> Self {
+        Self {
+            position_min: AxisVector::from_column_slice(&limits.position_min),
+            position_max: AxisVector::from_column_slice(&limits.position_max),
+            velocity_max: AxisVector::from_column_slice(&limits.velocity_max),
+            acceleration_max: AxisVector::from_column_slice(&limits.acceleration_max),
+        }
+    }
+
+    /// Braking acceleration: each axis decelerates at its limit towards rest, reaching it
+    /// exactly within a step when it can (exact for the double integrator).
+    pub fn braking_acceleration(&self, v: &AxisVector, dt: f64) -> AxisVector {
+        AxisVector::from_fn(|i, _| {
+            let a = self.acceleration_max[i].min(v[i].abs() / dt);
+            -v[i].signum() * a
+        })
+    }
+
+    /// Worst violation over axes of the position, velocity and braking conditions at (q, v):
+    /// ≤ 0 when every axis is inside its limits and can stop inside them at a_max.
+    /// Braking term: v² − 2·a_max·(limit − q), in m²/s² (rad²/s²), for the limit v points to.
+    pub fn violation(&self, q: &AxisVector, v: &AxisVector) -> f64 {
+        let mut worst = f64::NEG_INFINITY;
+        for i in 0..N_AXES {
+            worst = worst.max(v[i].abs() - self.velocity_max[i]);
+            if self.position_max[i].is_finite() {
+                worst = worst
+                    .max(q[i] - self.position_max[i])
+                    .max(self.position_min[i] - q[i]);
+                let a2 = 2.0 * self.acceleration_max[i];
+                let brake = if v[i] > 0.0 {
+                    v[i] * v[i] - a2 * (self.position_max[i] - q[i])
+                } else {
+                    v[i] * v[i] - a2 * (q[i] - self.position_min[i])
+                };
+                worst = worst.max(brake);
+            }
+        }
+        if worst.is_nan() {
+            f64::INFINITY
+        } else {
+            worst
+        }
+    }
+
+    /// Turns a proposed acceleration `u` from state (q0, v0) into a safe set-point: clamps each
+    /// axis into the interval keeping acceleration, velocity and position limits after one step
+    /// of `dt`; an axis whose interval is empty, whose value is not finite, or whose next state
+    /// could not stop at a_max gets the braking acceleration. Returns the set-point and the
+    /// number of axes changed by more than 1e-9·a_max.
+    pub fn filter(
+        &self,
+        q0: &AxisVector,
+        v0: &AxisVector,
+        u: &AxisVector,
+        dt: f64,
+    ) -> (AxisSetpoint, usize) {
+        let brake = self.braking_acceleration(v0, dt);
+        let mut out = AxisSetpoint {
+            position: [0.0; N_AXES],
+            velocity: [0.0; N_AXES],
+            acceleration: [0.0; N_AXES],
+        };
+        let mut changed = 0;
+        for i in 0..N_AXES {
+            let amax = self.acceleration_max[i];
+            let vmax = self.velocity_max[i];
+            let mut lo = (-amax).max((-vmax - v0[i]) / dt);
+            let mut hi = amax.min((vmax - v0[i]) / dt);
+            if self.position_max[i].is_finite() {
+                let drift = q0[i] + v0[i] * dt;
+                hi = hi.min(2.0 * (self.position_max[i] - drift) / (dt * dt));
+                lo = lo.max(2.0 * (self.position_min[i] - drift) / (dt * dt));
+            }
+            let mut a = if u[i].is_finite() && lo <= hi {
+                u[i].clamp(lo, hi)
+            } else {
+                brake[i]
+            };
+            let step = |a: f64| (q0[i] + v0[i] * dt + 0.5 * a * dt * dt, v0[i] + a * dt);
+            let (mut q1, mut v1) = step(a);
+            if self.position_max[i].is_finite() {
+                let d = if v1 > 0.0 {
+                    self.position_max[i] - q1
+                } else {
+                    q1 - self.position_min[i]
+                };
+                if v1 * v1 > 2.0 * amax * d {
+                    a = brake[i];
+                    (q1, v1) = step(a);
+                }
+            }
+            if (a - u[i]).abs() > 1e-9 * amax || !u[i].is_finite() {
+                changed += 1;
+            }
+            out.position[i] = q1;
+            out.velocity[i] = v1;
+            out.acceleration[i] = a;
+        }
+        (out, changed)
+    }
+}
