@@ -87,6 +87,7 @@ pub struct AdmmSolver {
     rho: f64,
     riccati: Riccati,
     shift: HessianShift,
+    /// Row weights (ρ_row = ρ·weight; 0 marks a free row).
     mask_x: Vec<StateVector>,
     mask_u: Vec<InputVector>,
     mask_b: Vec<SVector<f64, NB>>,
@@ -99,11 +100,22 @@ pub struct AdmmSolver {
     ut: Vec<InputVector>,
 }
 
-fn mask(lo: f64, hi: f64) -> f64 {
-    if lo.is_finite() || hi.is_finite() {
-        1.0
-    } else {
-        0.0
+/// Relative penalty weight of a constraint row with bounds [lo, hi]: 1/scale² with scale the
+/// half-width of a two-sided box (the row's natural range, an equilibration of the rows) and 1
+/// for one-sided rows; 0 for a free row (no constraint).
+fn row_weight(lo: f64, hi: f64) -> f64 {
+    match (lo.is_finite(), hi.is_finite()) {
+        (true, true) => {
+            let half = 0.5 * (hi - lo);
+            if half > 1e-9 {
+                1.0 / (half * half)
+            } else {
+                // An equality row: a stiffer penalty, as OSQP does (ρ_eq = 10³ρ).
+                1e3
+            }
+        }
+        (false, false) => 0.0,
+        _ => 1.0,
     }
 }
 
@@ -179,7 +191,7 @@ impl AdmmSolver {
             for i in 0..NU {
                 let (lo, hi) = (qp.u_lo[k][i], qp.u_hi[k][i]);
                 ok &= lo <= hi;
-                self.mask_u[k][i] = mask(lo, hi);
+                self.mask_u[k][i] = row_weight(lo, hi);
             }
         }
         self.mask_x[0] = StateVector::zeros();
@@ -188,10 +200,10 @@ impl AdmmSolver {
             let s = &qp.state[k];
             for i in 0..NX {
                 ok &= s.lo[i] <= s.hi[i];
-                self.mask_x[k][i] = mask(s.lo[i], s.hi[i]);
+                self.mask_x[k][i] = row_weight(s.lo[i], s.hi[i]);
             }
             for j in 0..NB {
-                self.mask_b[k][j] = mask(f64::NEG_INFINITY, s.brake[j].upper);
+                self.mask_b[k][j] = row_weight(f64::NEG_INFINITY, s.brake[j].upper);
             }
         }
         ok
@@ -203,18 +215,24 @@ impl AdmmSolver {
         for k in 0..n {
             for i in 0..NU {
                 self.z_u[k][i] = sol.u[k][i].clamp(qp.u_lo[k][i], qp.u_hi[k][i]);
-                sol.dual_u[k][i] *= self.mask_u[k][i];
+                if self.mask_u[k][i] == 0.0 {
+                    sol.dual_u[k][i] = 0.0;
+                }
             }
         }
         for k in 1..=n {
             let s = &qp.state[k];
             for i in 0..NX {
                 self.z_x[k][i] = sol.x[k][i].clamp(s.lo[i], s.hi[i]);
-                sol.dual_x[k][i] *= self.mask_x[k][i];
+                if self.mask_x[k][i] == 0.0 {
+                    sol.dual_x[k][i] = 0.0;
+                }
             }
             for j in 0..NB {
-                self.z_b[k][j] = s.brake[j].eval(j, &sol.x[k]).min(s.brake[j].upper);
-                sol.dual_brake[k][j] *= self.mask_b[k][j];
+                self.z_b[k][j] = s.brake[j].eval(&sol.x[k]).min(s.brake[j].upper);
+                if self.mask_b[k][j] == 0.0 {
+                    sol.dual_brake[k][j] = 0.0;
+                }
             }
         }
     }
@@ -241,7 +259,7 @@ impl AdmmSolver {
             }
             for j in 0..NB {
                 if self.mask_b[k][j] != 0.0 {
-                    let cw = s.brake[j].eval(j, &sol.x[k]);
+                    let cw = s.brake[j].eval(&sol.x[k]);
                     prim = prim.max((cw - self.z_b[k][j]).abs());
                     prim_scale = prim_scale.max(cw.abs()).max(self.z_b[k][j].abs());
                 }
@@ -274,7 +292,7 @@ impl AdmmSolver {
         for j in 0..NB {
             let yj = sol.dual_brake[k][j];
             if yj != 0.0 {
-                let i = j / 2;
+                let i = s.brake[j].axis;
                 v[i] += s.brake[j].coef_q * yj;
                 v[IV + i] += s.brake[j].coef_v * yj;
             }
@@ -358,18 +376,30 @@ impl QpSolver for AdmmSolver {
             let rho = self.rho;
             // Linear terms of the subproblem: −σw + C'(y − ρz).
             for k in 0..n {
-                self.lin_u[k] = -sol.u[k] * st.sigma
-                    + (sol.dual_u[k] - self.z_u[k] * rho).component_mul(&self.mask_u[k]);
+                let mut l = -sol.u[k] * st.sigma;
+                for i in 0..NU {
+                    let w = self.mask_u[k][i];
+                    if w != 0.0 {
+                        l[i] += sol.dual_u[k][i] - rho * w * self.z_u[k][i];
+                    }
+                }
+                self.lin_u[k] = l;
             }
             self.lin_x[0] = StateVector::zeros();
             for k in 1..=n {
-                let mut l = -sol.x[k] * st.sigma
-                    + (sol.dual_x[k] - self.z_x[k] * rho).component_mul(&self.mask_x[k]);
+                let mut l = -sol.x[k] * st.sigma;
+                for i in 0..NX {
+                    let w = self.mask_x[k][i];
+                    if w != 0.0 {
+                        l[i] += sol.dual_x[k][i] - rho * w * self.z_x[k][i];
+                    }
+                }
                 let s = &qp.state[k];
                 for j in 0..NB {
-                    if self.mask_b[k][j] != 0.0 {
-                        let a = sol.dual_brake[k][j] - rho * self.z_b[k][j];
-                        let i = j / 2;
+                    let w = self.mask_b[k][j];
+                    if w != 0.0 {
+                        let a = sol.dual_brake[k][j] - rho * w * self.z_b[k][j];
+                        let i = s.brake[j].axis;
                         l[i] += s.brake[j].coef_q * a;
                         l[IV + i] += s.brake[j].coef_v * a;
                     }
@@ -382,11 +412,13 @@ impl QpSolver for AdmmSolver {
             for k in 0..n {
                 let ut = self.ut[k];
                 for i in 0..NU {
-                    if self.mask_u[k][i] != 0.0 {
+                    let w = self.mask_u[k][i];
+                    if w != 0.0 {
+                        let r = rho * w;
                         let zh = alpha * ut[i] + (1.0 - alpha) * self.z_u[k][i];
                         let y = sol.dual_u[k][i];
-                        let zn = (zh + y / rho).clamp(qp.u_lo[k][i], qp.u_hi[k][i]);
-                        sol.dual_u[k][i] = y + rho * (zh - zn);
+                        let zn = (zh + y / r).clamp(qp.u_lo[k][i], qp.u_hi[k][i]);
+                        sol.dual_u[k][i] = y + r * (zh - zn);
                         self.z_u[k][i] = zn;
                     }
                 }
@@ -396,21 +428,25 @@ impl QpSolver for AdmmSolver {
                 let xt = self.xt[k];
                 let s = &qp.state[k];
                 for i in 0..NX {
-                    if self.mask_x[k][i] != 0.0 {
+                    let w = self.mask_x[k][i];
+                    if w != 0.0 {
+                        let r = rho * w;
                         let zh = alpha * xt[i] + (1.0 - alpha) * self.z_x[k][i];
                         let y = sol.dual_x[k][i];
-                        let zn = (zh + y / rho).clamp(s.lo[i], s.hi[i]);
-                        sol.dual_x[k][i] = y + rho * (zh - zn);
+                        let zn = (zh + y / r).clamp(s.lo[i], s.hi[i]);
+                        sol.dual_x[k][i] = y + r * (zh - zn);
                         self.z_x[k][i] = zn;
                     }
                 }
                 for j in 0..NB {
-                    if self.mask_b[k][j] != 0.0 {
-                        let cw = s.brake[j].eval(j, &xt);
+                    let w = self.mask_b[k][j];
+                    if w != 0.0 {
+                        let r = rho * w;
+                        let cw = s.brake[j].eval(&xt);
                         let zh = alpha * cw + (1.0 - alpha) * self.z_b[k][j];
                         let y = sol.dual_brake[k][j];
-                        let zn = (zh + y / rho).min(s.brake[j].upper);
-                        sol.dual_brake[k][j] = y + rho * (zh - zn);
+                        let zn = (zh + y / r).min(s.brake[j].upper);
+                        sol.dual_brake[k][j] = y + r * (zh - zn);
                         self.z_b[k][j] = zn;
                     }
                 }

@@ -201,7 +201,7 @@ impl QpSolver for ClarabelSolver {
             let s = &qp.state[k];
             for (j, br) in s.brake.iter().enumerate() {
                 if br.upper.is_finite() {
-                    let i = j / 2;
+                    let i = br.axis;
                     a_t.push(row, ix(k) + i, br.coef_q);
                     a_t.push(row, ix(k) + IV + i, br.coef_v);
                     b.push(br.upper);

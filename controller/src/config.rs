@@ -23,6 +23,8 @@ pub struct MpcConfig {
     pub limits: AxisLimits,
     /// Braking ("stoppability") constraint settings.
     pub braking: BrakingSettings,
+    /// Constraint on the terminal state x_N.
+    pub terminal_constraint: TerminalConstraint,
     /// Oscillation model included in the prediction model (eq. (13)–(15)) or not.
     pub oscillation_model: OscillationModelConfig,
     /// What the controller does when a solve fails.
@@ -42,6 +44,7 @@ impl Default for MpcConfig {
             ],
             limits: AxisLimits::default(),
             braking: BrakingSettings::default(),
+            terminal_constraint: TerminalConstraint::Rest,
             oscillation_model: OscillationModelConfig::default(),
             fallback: FallbackSettings::default(),
         }
@@ -120,26 +123,41 @@ impl Default for AxisLimits {
     }
 }
 
-/// The linearised braking constraint q̇² ≤ 2·a_b·(distance to the limit), a_b =
+/// The braking ("stoppability") constraint q̇² ≤ 2·a_b·(distance to the limit), a_b =
 /// `acceleration_fraction`·acceleration_max, so every planned state can stop inside its limits.
+/// The set it defines is convex; it is linearised as the intersection of the chords between
+/// points of its boundary at the speeds 0 < s_1 < … < s_4 = velocity_max (a piecewise-linear
+/// inner approximation: every state satisfying the rows satisfies the quadratic condition).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct BrakingSettings {
     /// Fraction of the acceleration limit assumed for braking in the constraint (0, 1].
-    /// Default 0.9: the 10 % margin absorbs the linearisation error.
+    /// Default 0.9 (headroom for the set-point filter and the plant's servo).
     pub acceleration_fraction: f64,
-    /// Smallest velocity (fraction of velocity_max) at which the constraint is linearised, so a
-    /// state at rest still gets a useful tangent. Default 0.05.
-    pub velocity_floor_fraction: f64,
+    /// Chord end speeds as fractions of velocity_max, strictly increasing, the last one 1.
+    /// Default [0.125, 0.25, 0.5, 1.0].
+    pub chord_speed_fractions: [f64; crate::dims::BRAKE_CHORDS],
 }
 
 impl Default for BrakingSettings {
     fn default() -> Self {
         Self {
             acceleration_fraction: 0.9,
-            velocity_floor_fraction: 0.05,
+            chord_speed_fractions: [0.125, 0.25, 0.5, 1.0],
         }
     }
+}
+
+/// Constraint on the terminal state of the horizon.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+pub enum TerminalConstraint {
+    /// Every axis at rest at the end of the horizon (q̇_N = 0). Rest is invariant (stay there),
+    /// so the shifted plan plus one stage at rest is feasible again: the QPs stay feasible from
+    /// cycle to cycle (recursive feasibility) while the plant follows the plan. Default.
+    Rest,
+    /// Only the stage bounds apply to x_N.
+    Free,
 }
 
 /// Whether the prediction model contains the oscillation model (section 4.2).
@@ -336,10 +354,12 @@ impl MpcConfig {
                 format!("must be in (0, 1] (got {})", b.acceleration_fraction),
             ));
         }
-        if !(b.velocity_floor_fraction > 0.0 && b.velocity_floor_fraction < 1.0) {
+        let f = &b.chord_speed_fractions;
+        let increasing = f.windows(2).all(|w| w[0] < w[1]) && f[0] > 0.0;
+        if !increasing || f[f.len() - 1] != 1.0 {
             return Err(err(
-                "braking.velocity_floor_fraction",
-                format!("must be in (0, 1) (got {})", b.velocity_floor_fraction),
+                "braking.chord_speed_fractions",
+                format!("must increase strictly from > 0 and end at 1 (got {f:?})"),
             ));
         }
         if let OscillationModelConfig::Included(p) = &self.oscillation_model {

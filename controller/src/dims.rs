@@ -12,8 +12,10 @@ pub const NX: usize = 2 * N_AXES + N_OM;
 pub const NU: usize = N_AXES;
 /// Output dimension: y = [fx, fy, fz, ωx, ωy, ωz] in the head frame H (m/s², rad/s).
 pub const NY: usize = 6;
-/// Braking-constraint rows per state: an upper and a lower row for each axis.
-pub const NB: usize = 2 * N_AXES;
+/// Chords per axis and direction in the piecewise-linear braking constraint.
+pub const BRAKE_CHORDS: usize = 4;
+/// Braking-constraint rows per state: `BRAKE_CHORDS` rows towards each limit of each axis.
+pub const NB: usize = 2 * N_AXES * BRAKE_CHORDS;
 /// Index of the first velocity component in x.
 pub const IV: usize = N_AXES;
 /// Index of the first oscillation-model state in x.

@@ -111,10 +111,12 @@ impl StageDynamics {
     }
 }
 
-/// One braking row: `coef_q · q_i + coef_v · q̇_i ≤ upper` for axis i = row / 2 (row 2i: towards
-/// the upper limit, row 2i+1: towards the lower). `upper = +∞` marks an unused row.
+/// One braking row: `coef_q · q_i + coef_v · q̇_i ≤ upper` for axis i = `axis`.
+/// `upper = +∞` marks an unused row.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BrakeRow {
+    /// Axis index i.
+    pub axis: usize,
     /// Coefficient of the axis position.
     pub coef_q: f64,
     /// Coefficient of the axis velocity.
@@ -126,6 +128,7 @@ pub struct BrakeRow {
 impl BrakeRow {
     /// An unused row.
     pub const INACTIVE: BrakeRow = BrakeRow {
+        axis: 0,
         coef_q: 0.0,
         coef_v: 0.0,
         upper: f64::INFINITY,
@@ -133,8 +136,8 @@ impl BrakeRow {
 
     /// The row's value at state x.
     #[inline]
-    pub fn eval(&self, row: usize, x: &StateVector) -> f64 {
-        let i = row / 2;
+    pub fn eval(&self, x: &StateVector) -> f64 {
+        let i = self.axis;
         self.coef_q * x[i] + self.coef_v * x[IV + i]
     }
 }
@@ -239,9 +242,9 @@ impl StageQp {
             for i in 0..NX {
                 v = v.max(s.lo[i] - x[i]).max(x[i] - s.hi[i]);
             }
-            for (j, row) in s.brake.iter().enumerate() {
+            for row in s.brake.iter() {
                 if row.upper.is_finite() {
-                    v = v.max(row.eval(j, x) - row.upper);
+                    v = v.max(row.eval(x) - row.upper);
                 }
             }
         }

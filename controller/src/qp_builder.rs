@@ -4,7 +4,7 @@
 
 use nalgebra::SMatrix;
 
-use crate::config::MpcConfig;
+use crate::config::{MpcConfig, TerminalConstraint};
 use crate::dims::*;
 use crate::grid::TimeGrid;
 use crate::oscillation_model::DiscreteOm;
@@ -27,7 +27,8 @@ pub struct QpBuilder {
     x_hi: StateVector,
     u_max: InputVector,
     brake_accel: AxisVector,
-    brake_floor: AxisVector,
+    chord_speeds: [AxisVector; BRAKE_CHORDS],
+    terminal: TerminalConstraint,
 }
 
 /// The linearised output of one stage: y ≈ jx·x + ju·u + e (kinematic, before the OM).
@@ -99,8 +100,11 @@ impl QpBuilder {
             u_max: InputVector::from_column_slice(&l.acceleration_max),
             brake_accel: AxisVector::from_column_slice(&l.acceleration_max)
                 * config.braking.acceleration_fraction,
-            brake_floor: AxisVector::from_column_slice(&l.velocity_max)
-                * config.braking.velocity_floor_fraction,
+            terminal: config.terminal_constraint,
+            chord_speeds: config
+                .braking
+                .chord_speed_fractions
+                .map(|f| AxisVector::from_column_slice(&l.velocity_max) * f),
         }
     }
 
@@ -131,14 +135,13 @@ impl QpBuilder {
         (cy, dy, ey)
     }
 
-    /// Fills `qp` for initial state `x0`, linearisation points `x_lin` (k = 0..N) / `u_lin`
-    /// (k = 0..N−1) with their output linearisations `lin` (k = 0..N−1), and the reference on
-    /// the grid `reference` (k = 0..N−1).
+    /// Fills `qp` for initial state `x0`, the output linearisations `lin` (k = 0..N−1) taken
+    /// along the rolled-out previous plan, and the reference on the grid `reference`
+    /// (k = 0..N−1).
     pub fn build(
         &self,
         qp: &mut StageQp,
         x0: &StateVector,
-        x_lin: &[StateVector],
         lin: &[LinearOutput],
         reference: &[OutputVector],
     ) {
@@ -184,33 +187,53 @@ impl QpBuilder {
         }
         qp.terminal_q = StateMatrix::from_diagonal(&(self.wxn * 2.0));
         qp.terminal_qv = -(self.wxn.component_mul(&self.neutral)) * 2.0;
-        for (s, xl) in qp.state.iter_mut().zip(x_lin.iter()).skip(1) {
+        for s in qp.state.iter_mut().skip(1) {
             s.lo = self.x_lo;
             s.hi = self.x_hi;
+            s.brake = self.brake_rows();
+        }
+        if self.terminal == TerminalConstraint::Rest {
+            let s = &mut qp.state[n];
             for i in 0..N_AXES {
-                s.brake[2 * i] = BrakeRow::INACTIVE;
-                s.brake[2 * i + 1] = BrakeRow::INACTIVE;
-                if !self.x_hi[i].is_finite() {
-                    continue;
-                }
-                let a = self.brake_accel[i];
-                let v = xl[IV + i];
-                s.brake[2 * i] = tangent(a, v.max(self.brake_floor[i]), self.x_hi[i], 1.0);
-                s.brake[2 * i + 1] = tangent(a, (-v).max(self.brake_floor[i]), self.x_lo[i], -1.0);
+                s.lo[IV + i] = 0.0;
+                s.hi[IV + i] = 0.0;
             }
         }
     }
+
+    /// The braking rows of a state (the same for every stage): for each limited axis and each
+    /// direction, the chords of the boundary q̇² = 2·a_b·(distance) between consecutive speeds
+    /// 0, s_1, …, s_4.
+    pub fn brake_rows(&self) -> [BrakeRow; NB] {
+        let mut rows = [BrakeRow::INACTIVE; NB];
+        for i in 0..N_AXES {
+            if !self.x_hi[i].is_finite() {
+                continue;
+            }
+            let a = self.brake_accel[i];
+            for c in 0..BRAKE_CHORDS {
+                let s0 = if c == 0 { 0.0 } else { self.chord_speeds[c - 1][i] };
+                let s1 = self.chord_speeds[c][i];
+                let base = 2 * BRAKE_CHORDS * i;
+                rows[base + c] = chord(i, a, s0, s1, self.x_hi[i], 1.0);
+                rows[base + BRAKE_CHORDS + c] = chord(i, a, s0, s1, self.x_lo[i], -1.0);
+            }
+        }
+        rows
+    }
 }
 
-/// Supporting half-space of the convex braking set {σv ≤ √(2a·σ(limit − q))} (σ = +1 towards
-/// the upper limit, −1 towards the lower) at the boundary point with speed `s` > 0:
-/// 2s·σv + 2a·σq ≤ 2a·σ·limit + s², normalised to a unit-norm row.
-fn tangent(a: f64, s: f64, limit: f64, sigma: f64) -> BrakeRow {
+/// The chord of the boundary of the convex braking set {σv ≤ √(2a·σ(limit − q))} (σ = +1
+/// towards the upper limit, −1 towards the lower) between its points at speeds s0 < s1:
+/// (s0 + s1)·σv + 2a·σq ≤ 2a·σ·limit + s0·s1, normalised to a unit-norm row. Between the two
+/// points the chord lies inside the set (concavity), so the rows are conservative.
+fn chord(axis: usize, a: f64, s0: f64, s1: f64, limit: f64, sigma: f64) -> BrakeRow {
     let coef_q = 2.0 * a * sigma;
-    let coef_v = 2.0 * s * sigma;
-    let upper = 2.0 * a * sigma * limit + s * s;
+    let coef_v = (s0 + s1) * sigma;
+    let upper = 2.0 * a * sigma * limit + s0 * s1;
     let norm = (coef_q * coef_q + coef_v * coef_v).sqrt();
     BrakeRow {
+        axis,
         coef_q: coef_q / norm,
         coef_v: coef_v / norm,
         upper: upper / norm,

@@ -58,7 +58,7 @@ fn add_brake_rows(q: &mut StateMatrix, rows: &[BrakeRow; NB], w: &SVector<f64, N
         if wj == 0.0 {
             continue;
         }
-        let i = j / 2;
+        let i = row.axis;
         q[(i, i)] += wj * row.coef_q * row.coef_q;
         q[(i, IV + i)] += wj * row.coef_q * row.coef_v;
         q[(IV + i, i)] += wj * row.coef_q * row.coef_v;

@@ -323,7 +323,7 @@ impl<M: OutputModel> Mpmca<M> {
         if measured_finite && reference_finite && stoppable {
             self.fill_reference(input);
             self.builder
-                .build(&mut self.qp, &x0, &self.work.x, &self.lin, &self.reference);
+                .build(&mut self.qp, &x0, &self.lin, &self.reference);
             // Keep the rolled-out shifted plan in `plan` in case the solve fails.
             self.plan.x.copy_from_slice(&self.work.x);
             self.plan.u.copy_from_slice(&self.work.u);

@@ -58,3 +58,110 @@ fn admm_matches_clarabel_on_random_qps() {
         );
     }
 }
+
+/// Runs the controller on large references and compares both solvers on the QPs it built
+/// ("recorded" QPs: real linearisations, warm-started history, active bounds).
+fn recorded_qps(
+    config: controller::MpcConfig,
+    cycles: usize,
+    every: usize,
+) -> Vec<controller::qp::StageQp> {
+    use controller::dims::*;
+    use controller::{CycleInput, Mpmca, StandInModel};
+    let n = controller::grid::TimeGrid::new(&config).stages();
+    let dt = config.cycle_time;
+    let n_ref = config.horizon_steps;
+    let neutral = common::neutral_axes(&config);
+    let solver = AdmmSolver::new(AdmmSettings::default(), n);
+    let mut mpmca = Mpmca::new(
+        config,
+        StandInModel::new(neutral),
+        Box::new(solver),
+        neutral,
+    )
+    .unwrap();
+    let clock = ManualClock::new(Duration::ZERO);
+    let (mut q, mut v) = (neutral, AxisVector::zeros());
+    let mut pred = vec![OutputVector::zeros(); n_ref];
+    let mut out_qps = Vec::new();
+    for cycle in 0..cycles {
+        let t = cycle as f64 * dt;
+        for (k, p) in pred.iter_mut().enumerate() {
+            let tk = t + k as f64 * dt;
+            *p = OutputVector::new(
+                3.0 * (1.1 * tk).sin(),
+                4.0 * (0.6 * tk).cos(),
+                9.81 + 2.0 * (0.8 * tk).sin(),
+                0.3 * (0.9 * tk).sin(),
+                0.3 * (0.5 * tk).sin(),
+                0.4 * (0.3 * tk).sin(),
+            );
+        }
+        let input = CycleInput {
+            position: q,
+            velocity: v,
+            reference: pred[0],
+            reference_prediction: &pred,
+        };
+        let out = mpmca.step(&input, &clock, None).unwrap();
+        q = AxisVector::from(out.setpoint.position);
+        v = AxisVector::from(out.setpoint.velocity);
+        if cycle % every == every - 1 {
+            out_qps.push(mpmca.last_qp().clone());
+        }
+    }
+    out_qps
+}
+
+fn compare(qp: &controller::qp::StageQp, label: &str) {
+    let clock = ManualClock::new(Duration::ZERO);
+    let n = qp.stages();
+    let mut reference = QpSolution::zeros(n);
+    let settings = ClarabelSettings {
+        tolerance: 1e-12,
+        max_iterations: 400,
+    };
+    let rep_c = ClarabelSolver::new(settings).solve(qp, &mut reference, &clock, None);
+    assert_eq!(rep_c.status, SolveStatus::Converged, "{label}: clarabel");
+    let mut sol = QpSolution::zeros(n);
+    let rep = AdmmSolver::new(AdmmSettings::precise(), n).solve(qp, &mut sol, &clock, None);
+    let (eu, ex) = common::relative_errors(&sol, &reference);
+    println!(
+        "{label}: admm it {} | eu {eu:.2e} ex {ex:.2e}",
+        rep.iterations
+    );
+    assert_eq!(rep.status, SolveStatus::Converged, "{label}: admm");
+    assert!(eu < 1e-6 && ex < 1e-6, "{label}: eu {eu:e} ex {ex:e}");
+}
+
+#[test]
+fn admm_matches_clarabel_on_recorded_qps() {
+    let qps = recorded_qps(common::config_with_horizon(30), 240, 60);
+    assert_eq!(qps.len(), 4);
+    let mut active = 0;
+    for (i, qp) in qps.iter().enumerate() {
+        compare(qp, &format!("recorded {i}"));
+        let mut s = QpSolution::zeros(qp.stages());
+        ClarabelSolver::default().solve(qp, &mut s, &ManualClock::new(Duration::ZERO), None);
+        active += s
+            .dual_u
+            .iter()
+            .flat_map(|d| d.iter())
+            .chain(s.dual_x.iter().flat_map(|d| d.iter()))
+            .filter(|y| y.abs() > 1e-9)
+            .count();
+    }
+    assert!(active > 0, "no active bound in the recorded QPs");
+}
+
+#[test]
+fn admm_matches_clarabel_on_geometric_grid() {
+    let config = controller::MpcConfig {
+        horizon_steps: 409,
+        grid: controller::config::GridConfig::Geometric { stages: 30 },
+        ..controller::MpcConfig::default()
+    };
+    for (i, qp) in recorded_qps(config, 120, 60).iter().enumerate() {
+        compare(qp, &format!("geometric {i}"));
+    }
+}

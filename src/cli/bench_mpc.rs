@@ -1,8 +1,251 @@
-//! `cuebench bench mpc` (not built yet).
+//! `cuebench bench mpc`: the MPMCA's cycle time at the paper configuration, closed with an ideal
+//! plant (the next measured state is the set-point), on a synthetic reference (sum of sines and
+//! doublets on every channel, predicted perfectly). Prints p50/p99/max per cycle, QP iterations
+//! and statuses, and Clarabel on a subsample of the same QPs (time ratio and agreement).
+
+use std::collections::BTreeMap;
+use std::time::{Duration, Instant};
+
+use controller::dims::{AxisVector, OutputVector, N_AXES};
+use controller::qp::QpSolution;
+use controller::{
+    AdmmSettings, AdmmSolver, ClarabelSolver, Clock, CycleInput, MpcConfig, Mpmca, QpSolver,
+    StandInModel,
+};
+use serde::Serialize;
 
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Horizon steps N (12 ms each).
+    #[arg(long, default_value_t = 409)]
+    pub n: usize,
+    /// Control cycles to run.
+    #[arg(long, default_value_t = 5000)]
+    pub cycles: usize,
+    /// Solve every this many cycles' QP with Clarabel too (0: never).
+    #[arg(long, default_value_t = 500)]
+    pub clarabel_every: usize,
+    /// Time budget of one QP solve (ms).
+    #[arg(long, default_value_t = 10.0)]
+    pub budget_ms: f64,
+    /// Reference amplitude scale (1: moderate cues, a few m/s² and tenths of rad/s).
+    #[arg(long, default_value_t = 1.0)]
+    pub amplitude: f64,
+}
 
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`bench mpc` is not built yet")
+/// Wall clock for the controller's time budget (the controller never reads a clock itself).
+struct WallClock(Instant);
+
+impl Clock for WallClock {
+    fn now(&self) -> Duration {
+        self.0.elapsed()
+    }
+}
+
+/// Synthetic reference ŷ(t): rest value plus three sines and a doublet per channel.
+fn reference(t: f64, amplitude: f64) -> OutputVector {
+    let rest = [0.0, 0.0, 9.81, 0.0, 0.0, 0.0];
+    let amp = [0.6, 0.8, 0.5, 0.08, 0.08, 0.1];
+    OutputVector::from_fn(|j, _| {
+        let jf = j as f64;
+        let sines =
+            (0.7 * t + jf).sin() + 0.5 * (1.9 * t + 2.0 * jf).sin() + 0.25 * (4.3 * t).sin();
+        let period = 8.0 + jf;
+        let tau = t % period;
+        let doublet = if tau < 1.0 {
+            1.0
+        } else if tau < 2.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        rest[j] + amplitude * amp[j] * (0.5 * sines + doublet)
+    })
+}
+
+#[derive(Serialize)]
+struct Percentiles {
+    p50_ms: f64,
+    p99_ms: f64,
+    max_ms: f64,
+}
+
+fn percentiles(v: &mut [f64]) -> Percentiles {
+    v.sort_by(|a, b| a.total_cmp(b));
+    let at = |p: f64| v[((v.len() as f64 - 1.0) * p).round() as usize] * 1e3;
+    Percentiles {
+        p50_ms: at(0.5),
+        p99_ms: at(0.99),
+        max_ms: at(1.0),
+    }
+}
+
+#[derive(Serialize)]
+struct Summary {
+    horizon_steps: usize,
+    cycles: usize,
+    solver: &'static str,
+    cycle_time: Percentiles,
+    solve_time: Percentiles,
+    iterations_p50: usize,
+    iterations_max: usize,
+    statuses: BTreeMap<String, usize>,
+    sources: BTreeMap<String, usize>,
+    filtered_setpoints: usize,
+    tracking_rms_om: [f64; 6],
+    clarabel_qps: usize,
+    clarabel_time: Option<Percentiles>,
+    clarabel_iterations_p50: Option<usize>,
+    clarabel_over_structured_median_ratio: Option<f64>,
+    structured_vs_clarabel_input_relative_error_max: Option<f64>,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let config = MpcConfig {
+        horizon_steps: args.n,
+        ..MpcConfig::default()
+    };
+    config.validate()?;
+    let neutral = AxisVector::from_column_slice(&config.neutral[..N_AXES]);
+    let model = StandInModel::new(neutral);
+    let n = args.n;
+    let dt = config.cycle_time;
+    let solver = AdmmSolver::new(AdmmSettings::default(), n);
+    let mut mpmca = Mpmca::new(config, model, Box::new(solver), neutral)?;
+    let clock = WallClock(Instant::now());
+    let budget = Some(Duration::from_secs_f64(args.budget_ms * 1e-3));
+    let mut prediction = vec![OutputVector::zeros(); n];
+    let (mut q, mut v) = (neutral, AxisVector::zeros());
+    let mut cycle_times = Vec::with_capacity(args.cycles);
+    let mut solve_times = Vec::with_capacity(args.cycles);
+    let mut iterations = Vec::with_capacity(args.cycles);
+    let mut statuses = BTreeMap::new();
+    let mut sources = BTreeMap::new();
+    let mut filtered = 0;
+    let mut err2 = [0.0; 6];
+    let mut clarabel_times = Vec::new();
+    let mut clarabel_iterations = Vec::new();
+    let mut rel_err_max: f64 = 0.0;
+    let mut clarabel = ClarabelSolver::default();
+    for cycle in 0..args.cycles {
+        let t = cycle as f64 * dt;
+        for (k, p) in prediction.iter_mut().enumerate() {
+            *p = reference(t + k as f64 * dt, args.amplitude);
+        }
+        let input = CycleInput {
+            position: q,
+            velocity: v,
+            reference: prediction[0],
+            reference_prediction: &prediction,
+        };
+        let out = mpmca.step(&input, &clock, budget)?;
+        cycle_times.push(out.cycle_time.as_secs_f64());
+        solve_times.push(out.report.solve_time.as_secs_f64());
+        iterations.push(out.report.iterations);
+        *statuses
+            .entry(format!("{:?}", out.report.status))
+            .or_insert(0) += 1;
+        *sources.entry(format!("{:?}", out.source)).or_insert(0) += 1;
+        filtered += usize::from(out.filtered_axes > 0);
+        for (j, e) in err2.iter_mut().enumerate() {
+            *e += (out.output_expected_om[0][j] - prediction[0][j]).powi(2);
+        }
+        q = AxisVector::from(out.setpoint.position);
+        v = AxisVector::from(out.setpoint.velocity);
+        let solved = out.source == controller::PlanSource::Solved;
+        if args.clarabel_every > 0 && cycle % args.clarabel_every == 0 && solved {
+            let qp = mpmca.last_qp().clone();
+            let mut sol = QpSolution::zeros(n);
+            let rep = clarabel.solve(&qp, &mut sol, &clock, None);
+            clarabel_times.push(rep.solve_time.as_secs_f64());
+            clarabel_iterations.push(rep.iterations);
+            // Agreement of the real-time (loose-tolerance) solution, inputs from stage 1 on
+            // (stage 0 went through the safety filter).
+            let plan = mpmca.plan();
+            let (mut d, mut s) = (0.0, 0.0);
+            for k in 1..n {
+                d += (plan.u[k] - sol.u[k]).norm_squared();
+                s += sol.u[k].norm_squared();
+            }
+            rel_err_max = rel_err_max.max((d / s.max(1e-300)).sqrt());
+        }
+    }
+    let solve_median = {
+        let mut s = solve_times.clone();
+        percentiles(&mut s).p50_ms
+    };
+    iterations.sort_unstable();
+    let tracking_rms_om = err2.map(|e| (e / args.cycles as f64).sqrt());
+    let clarabel_qps = clarabel_times.len();
+    let clarabel_time = (clarabel_qps > 0).then(|| percentiles(&mut clarabel_times));
+    clarabel_iterations.sort_unstable();
+    let summary = Summary {
+        horizon_steps: n,
+        cycles: args.cycles,
+        solver: "admm-riccati",
+        cycle_time: percentiles(&mut cycle_times),
+        solve_time: percentiles(&mut solve_times),
+        iterations_p50: iterations[iterations.len() / 2],
+        iterations_max: *iterations.last().unwrap_or(&0),
+        statuses,
+        sources,
+        filtered_setpoints: filtered,
+        tracking_rms_om,
+        clarabel_qps,
+        clarabel_iterations_p50: clarabel_iterations.get(clarabel_qps / 2).copied(),
+        clarabel_over_structured_median_ratio: clarabel_time
+            .as_ref()
+            .map(|c| c.p50_ms / solve_median),
+        clarabel_time,
+        structured_vs_clarabel_input_relative_error_max: (clarabel_qps > 0).then_some(rel_err_max),
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        let p = |x: &Percentiles| {
+            format!(
+                "p50 {:.3} ms  p99 {:.3} ms  max {:.3} ms",
+                x.p50_ms, x.p99_ms, x.max_ms
+            )
+        };
+        println!(
+            "MPMCA bench: N = {n}, {} cycles, solver {}",
+            args.cycles, summary.solver
+        );
+        println!("  cycle time  {}", p(&summary.cycle_time));
+        println!("  solve time  {}", p(&summary.solve_time));
+        println!(
+            "  iterations  p50 {}  max {}",
+            summary.iterations_p50, summary.iterations_max
+        );
+        println!("  statuses    {:?}", summary.statuses);
+        println!("  sources     {:?}", summary.sources);
+        println!("  filtered set-points {}", summary.filtered_setpoints);
+        println!(
+            "  tracking rms (y_o - ŷ) {:?}",
+            summary.tracking_rms_om.map(|e| (e * 1e4).round() / 1e4)
+        );
+        if let Some(c) = &summary.clarabel_time {
+            println!(
+                "  clarabel    {} on {} QPs, iterations p50 {:?}",
+                p(c),
+                clarabel_qps,
+                summary.clarabel_iterations_p50
+            );
+            println!(
+                "  clarabel / structured median solve time: {:.1}",
+                summary
+                    .clarabel_over_structured_median_ratio
+                    .unwrap_or(f64::NAN)
+            );
+            println!(
+                "  max relative input difference (real-time tolerance vs Clarabel): {:.2e}",
+                rel_err_max
+            );
+        }
+    }
+    Ok(())
 }

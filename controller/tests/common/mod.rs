@@ -90,7 +90,7 @@ pub fn random_qp(config: &MpcConfig, seed: u64, reference_amplitude: f64) -> Sta
         })
         .collect();
     let mut qp = StageQp::zeros(n);
-    builder.build(&mut qp, &x0, &xs, &lin, &reference);
+    builder.build(&mut qp, &x0, &lin, &reference);
     qp
 }
 

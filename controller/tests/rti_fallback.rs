@@ -1,0 +1,194 @@
+//! Fallback on forced failures: shifted previous plan for `cycles_before_braking` cycles, then
+//! the braking plan; set-points always finite and inside the limits.
+
+mod common;
+
+use std::time::Duration;
+
+use controller::dims::*;
+use controller::qp::{QpSolution, StageQp};
+use controller::{
+    AdmmSettings, AdmmSolver, Clock, CycleInput, ManualClock, Mpmca, PlanSource, QpSolver,
+    SafetyFilter, SolveReport, SolveStatus, StandInModel,
+};
+
+/// A solver that converges normally for the first `good` solves, then fails with `status`,
+/// writing NaN into the solution (the controller must never pass it on).
+struct FailingSolver {
+    inner: AdmmSolver,
+    good: usize,
+    calls: usize,
+    status: SolveStatus,
+}
+
+impl QpSolver for FailingSolver {
+    fn name(&self) -> &'static str {
+        "failing"
+    }
+    fn solve(
+        &mut self,
+        qp: &StageQp,
+        sol: &mut QpSolution,
+        clock: &dyn Clock,
+        budget: Option<Duration>,
+    ) -> SolveReport {
+        self.calls += 1;
+        let mut rep = self.inner.solve(qp, sol, clock, budget);
+        if self.calls > self.good {
+            for u in sol.u.iter_mut() {
+                *u = InputVector::repeat(f64::NAN);
+            }
+            rep.status = self.status;
+        }
+        rep
+    }
+}
+
+fn lateral_reference(t: f64) -> OutputVector {
+    // A sustained lateral cue that keeps the rail moving.
+    OutputVector::new(0.0, if t < 3.0 { -0.8 } else { 0.8 }, 9.81, 0.0, 0.0, 0.0)
+}
+
+#[test]
+fn failures_follow_shifted_plan_then_brake() {
+    let n = 30;
+    let config = common::config_with_horizon(n);
+    let neutral = common::neutral_axes(&config);
+    let good = 60;
+    let solver = FailingSolver {
+        inner: AdmmSolver::new(AdmmSettings::default(), n),
+        good,
+        calls: 0,
+        status: SolveStatus::IterationLimit,
+    };
+    let safety = SafetyFilter::new(&config.limits);
+    let cycles_before_braking = config.fallback.cycles_before_braking;
+    let mut mpmca = Mpmca::new(
+        config,
+        StandInModel::new(neutral),
+        Box::new(solver),
+        neutral,
+    )
+    .unwrap();
+    let clock = ManualClock::new(Duration::ZERO);
+    let (mut q, mut v) = (neutral, AxisVector::zeros());
+    let mut pred = vec![OutputVector::zeros(); n];
+    let mut sources = Vec::new();
+    let mut speed_at_failure = 0.0;
+    for cycle in 0..good + 150 {
+        let t = cycle as f64 * 0.012;
+        for (k, p) in pred.iter_mut().enumerate() {
+            *p = lateral_reference(t + k as f64 * 0.012);
+        }
+        let input = CycleInput {
+            position: q,
+            velocity: v,
+            reference: pred[0],
+            reference_prediction: &pred,
+        };
+        let out = mpmca.step(&input, &clock, None).unwrap();
+        let sp = out.setpoint;
+        assert!(sp
+            .position
+            .iter()
+            .chain(&sp.velocity)
+            .chain(&sp.acceleration)
+            .all(|x| x.is_finite()));
+        q = AxisVector::from(sp.position);
+        v = AxisVector::from(sp.velocity);
+        assert!(
+            safety.violation(&q, &v) <= 1e-9,
+            "cycle {cycle}: limits violated"
+        );
+        if cycle == good - 1 {
+            speed_at_failure = v.amax();
+        }
+        sources.push(out.source);
+    }
+    // Expected sequence from the fallback rule: Solved while the solver works, ShiftedPlan for
+    // cycles_before_braking cycles, then Braking.
+    assert!(sources[..good].iter().all(|s| *s == PlanSource::Solved));
+    assert!(sources[good..good + cycles_before_braking]
+        .iter()
+        .all(|s| *s == PlanSource::ShiftedPlan));
+    assert!(sources[good + cycles_before_braking..]
+        .iter()
+        .all(|s| *s == PlanSource::Braking));
+    assert!(
+        speed_at_failure > 0.01,
+        "the test needs motion at the failure ({speed_at_failure})"
+    );
+    // 150 cycles (1.8 s) of braking at ≥ 0.245 rad/s² stop every axis (max speed 2.05 rad/s
+    // would need ≤ 8.4 s, but the motion here is far slower): rest within 1e-12.
+    assert!(v.amax() < 1e-12, "not at rest after braking: {v:?}");
+}
+
+#[test]
+fn non_finite_measurement_is_a_failed_cycle_with_finite_setpoint() {
+    let n = 20;
+    let config = common::config_with_horizon(n);
+    let neutral = common::neutral_axes(&config);
+    let solver = AdmmSolver::new(AdmmSettings::default(), n);
+    let mut mpmca = Mpmca::new(
+        config,
+        StandInModel::new(neutral),
+        Box::new(solver),
+        neutral,
+    )
+    .unwrap();
+    let clock = ManualClock::new(Duration::ZERO);
+    let pred = vec![OutputVector::new(0.0, 0.0, 9.81, 0.0, 0.0, 0.0); n];
+    let mut q = neutral;
+    q[3] = f64::NAN;
+    let input = CycleInput {
+        position: q,
+        velocity: AxisVector::zeros(),
+        reference: pred[0],
+        reference_prediction: &pred,
+    };
+    let out = mpmca.step(&input, &clock, None).unwrap();
+    assert_eq!(out.report.status, SolveStatus::NonFinite);
+    assert_eq!(out.source, PlanSource::ShiftedPlan);
+    assert!(out.setpoint.position.iter().all(|x| x.is_finite()));
+    // Wrong reference length is a wiring error, reported, not a panic.
+    let short = vec![OutputVector::zeros(); n - 1];
+    let input = CycleInput {
+        position: neutral,
+        velocity: AxisVector::zeros(),
+        reference: pred[0],
+        reference_prediction: &short,
+    };
+    let e = mpmca.step(&input, &clock, None).unwrap_err();
+    assert!(e.to_string().contains("19 samples") && e.to_string().contains("20"));
+}
+
+#[test]
+fn out_of_time_is_reported_and_falls_back() {
+    let n = 20;
+    let config = common::config_with_horizon(n);
+    let neutral = common::neutral_axes(&config);
+    let solver = AdmmSolver::new(AdmmSettings::default(), n);
+    let mut mpmca = Mpmca::new(
+        config,
+        StandInModel::new(neutral),
+        Box::new(solver),
+        neutral,
+    )
+    .unwrap();
+    // Every clock reading advances 1 ms; a 2 ms budget expires within the first iterations.
+    let clock = ManualClock::new(Duration::from_millis(1));
+    let pred = vec![OutputVector::new(0.0, 1.0, 9.81, 0.0, 0.0, 0.0); n];
+    let input = CycleInput {
+        position: neutral,
+        velocity: AxisVector::zeros(),
+        reference: pred[0],
+        reference_prediction: &pred,
+    };
+    let out = mpmca
+        .step(&input, &clock, Some(Duration::from_millis(2)))
+        .unwrap();
+    assert_eq!(out.report.status, SolveStatus::OutOfTime);
+    assert_eq!(out.source, PlanSource::ShiftedPlan);
+    // The shifted initial plan is all-zero accelerations from rest: the robot holds still.
+    assert_eq!(out.setpoint.acceleration, [0.0; N_AXES]);
+}
