@@ -1,1 +1,4 @@
 //! controller crate: see ARCHITECTURE.md.
+
+pub mod prediction;
+pub mod washout;

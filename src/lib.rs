@@ -1,0 +1,6 @@
+//! The `cuebench` library: what the binary's subcommands, the end-to-end tests and the
+//! benchmarks share (scenarios, the vehicle simulation, metrics, run folders).
+
+pub mod metrics;
+pub mod scenario;
+pub mod vehicle;

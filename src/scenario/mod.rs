@@ -1,0 +1,24 @@
+//! Scenarios: TOML descriptions of a run. The defaults are embedded
+//! (`fixtures/scenarios/default.toml`); registered scenarios and users' files are overlays on
+//! them (deep merge); one registry serves the CLI, the tests and the benchmarks.
+
+mod deep_merge;
+#[allow(clippy::module_inception)]
+mod scenario;
+mod scenario_error;
+mod scenario_registry;
+mod scenario_sections;
+
+pub use deep_merge::deep_merge;
+pub use scenario::{Scenario, DEFAULT_SCENARIO_FILE, DEFAULT_SCENARIO_TOML};
+pub use scenario_error::ScenarioError;
+pub use scenario_registry::{
+    by_name, from_file, from_overlay_str, registered_names, registry, resolve, ScenarioEntry,
+};
+pub use scenario_sections::{
+    ClockMode, ClockSettings, ControllerKind, ControllerSettings, PredictionMethod,
+    PredictionSettings,
+};
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,308 @@
+//! A scenario: everything one run needs, parsed from the embedded default plus overlays.
+
+use serde::de::DeserializeOwned;
+use serde::Deserialize;
+
+use super::deep_merge::deep_merge;
+use super::scenario_error::ScenarioError;
+use super::scenario_sections::{
+    ClockSettings, ControllerSettings, PredictionMethod, PredictionSettings,
+};
+use crate::vehicle::{VehicleSettings, VehicleSource};
+
+/// The embedded default scenario: every scenario is an overlay on this text.
+pub const DEFAULT_SCENARIO_TOML: &str = include_str!("../../fixtures/scenarios/default.toml");
+/// Name under which the embedded default appears in error messages.
+pub const DEFAULT_SCENARIO_FILE: &str = "fixtures/scenarios/default.toml (embedded)";
+
+/// One run's complete description (see `fixtures/scenarios/default.toml` for every key, its
+/// unit and its default).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short name, used in run-folder names.
+    pub name: String,
+    /// One line for humans.
+    pub description: String,
+    /// Simulated session length, s.
+    pub duration: f64,
+    /// The vehicle node.
+    pub vehicle: VehicleSettings,
+    /// The predictor.
+    pub prediction: PredictionSettings,
+    /// The controller.
+    pub controller: ControllerSettings,
+    /// The plant's settings, opaque here: read them with `Scenario::section("plant")`.
+    pub plant: toml::Table,
+    /// The clock.
+    pub clock: ClockSettings,
+    /// Where every key came from (for error messages) and the merged table.
+    #[serde(skip)]
+    origins: Origins,
+}
+
+/// The layers a scenario was merged from, lowest first, and the merged result.
+#[derive(Debug, Clone, Default)]
+struct Origins {
+    layers: Vec<(String, toml::Table)>,
+    merged: toml::Table,
+}
+
+impl Origins {
+    /// The file of the topmost layer that sets `path` or one of its parents to a non-table
+    /// value, or that sets the key itself; the default file otherwise.
+    fn file_of(&self, path: &[String]) -> &str {
+        for (file, table) in self.layers.iter().rev() {
+            if sets_path(table, path) {
+                return file;
+            }
+        }
+        self.layers
+            .first()
+            .map(|(f, _)| f.as_str())
+            .unwrap_or(DEFAULT_SCENARIO_FILE)
+    }
+}
+
+/// Whether `table` sets the key at `path`, or a prefix of it to a non-table value.
+fn sets_path(table: &toml::Table, path: &[String]) -> bool {
+    let Some((first, rest)) = path.split_first() else {
+        return false;
+    };
+    match table.get(first) {
+        None => false,
+        Some(toml::Value::Table(sub)) if !rest.is_empty() => sets_path(sub, rest),
+        Some(_) => true,
+    }
+}
+
+/// Parses TOML text of one layer; `file` names it in errors.
+pub(super) fn parse_layer(text: &str, file: &str) -> Result<toml::Table, ScenarioError> {
+    toml::from_str::<toml::Table>(text).map_err(|e| ScenarioError::Syntax {
+        file: file.to_string(),
+        message: e.to_string().trim_end().to_string(),
+    })
+}
+
+impl Scenario {
+    /// Builds a scenario from layers (file name, table), lowest first, on top of the embedded
+    /// default. Unknown, missing and mistyped keys and invalid values are errors naming the
+    /// key path and the layer's file.
+    pub fn from_layers(layers: Vec<(String, toml::Table)>) -> Result<Scenario, ScenarioError> {
+        let mut all = vec![(
+            DEFAULT_SCENARIO_FILE.to_string(),
+            parse_layer(DEFAULT_SCENARIO_TOML, DEFAULT_SCENARIO_FILE)?,
+        )];
+        all.extend(layers);
+        let mut merged = toml::Table::new();
+        for (_, t) in &all {
+            deep_merge(&mut merged, t);
+        }
+        let origins = Origins {
+            layers: all,
+            merged,
+        };
+        let mut scenario: Scenario =
+            deserialize_at(&origins, &[], toml::Value::Table(origins.merged.clone()))?;
+        scenario.origins = origins;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// The embedded default scenario.
+    pub fn default_embedded() -> Scenario {
+        // The embedded text is checked by a test; a failure here is a build defect.
+        Self::from_layers(Vec::new()).expect("embedded default scenario is valid")
+    }
+
+    /// Deserialises the table at dotted `path` (e.g. `"plant"`, `"controller.mpmca"`) into the
+    /// caller's settings type; errors name the full key path and the file that set it.
+    pub fn section<T: DeserializeOwned>(&self, path: &str) -> Result<T, ScenarioError> {
+        let keys: Vec<String> = path.split('.').map(str::to_string).collect();
+        let mut value = toml::Value::Table(self.origins.merged.clone());
+        for k in &keys {
+            value = match value {
+                toml::Value::Table(mut t) => t.remove(k).ok_or_else(|| ScenarioError::Key {
+                    file: self.origins.file_of(&keys).to_string(),
+                    path: path.to_string(),
+                    message: "no such section".to_string(),
+                })?,
+                _ => {
+                    return Err(ScenarioError::Key {
+                        file: self.origins.file_of(&keys).to_string(),
+                        path: path.to_string(),
+                        message: "not a table".to_string(),
+                    })
+                }
+            };
+        }
+        deserialize_at(&self.origins, &keys, value)
+    }
+
+    /// The merged TOML of this scenario (for the run folder: what exactly ran).
+    pub fn merged_toml(&self) -> String {
+        toml::to_string(&self.origins.merged).unwrap_or_default()
+    }
+
+    /// An error about the key at dotted `path`, attributed to the layer that set it.
+    pub fn key_error(&self, path: &str, message: impl Into<String>) -> ScenarioError {
+        let keys: Vec<String> = path.split('.').map(str::to_string).collect();
+        ScenarioError::Key {
+            file: self.origins.file_of(&keys).to_string(),
+            path: path.to_string(),
+            message: message.into(),
+        }
+    }
+
+    /// Range and consistency checks that types alone cannot express.
+    fn validate(&self) -> Result<(), ScenarioError> {
+        let positive = |path: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(self.key_error(path, format!("must be finite and > 0, got {v}")))
+            }
+        };
+        let non_negative = |path: &str, v: f64| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(self.key_error(path, format!("must be finite and ≥ 0, got {v}")))
+            }
+        };
+        positive("duration", self.duration)?;
+        let v = &self.vehicle;
+        positive("vehicle.dt", v.dt)?;
+        let s = &v.synthetic;
+        non_negative("vehicle.synthetic.parameter_spread", s.parameter_spread)?;
+        for (i, x) in s.remnant_rms.iter().enumerate() {
+            non_negative(&format!("vehicle.synthetic.remnant_rms[{i}]"), *x)?;
+        }
+        for (i, x) in s.disturbance_rms.iter().enumerate() {
+            non_negative(&format!("vehicle.synthetic.disturbance_rms[{i}]"), *x)?;
+        }
+        positive("vehicle.synthetic.remnant_bandwidth", s.remnant_bandwidth)?;
+        positive(
+            "vehicle.synthetic.disturbance_bandwidth",
+            s.disturbance_bandwidth,
+        )?;
+        let d = &v.doublet;
+        positive("vehicle.doublet.half_period", d.half_period)?;
+        non_negative("vehicle.doublet.start", d.start)?;
+        if !(d.amplitude.is_finite()) {
+            return Err(self.key_error("vehicle.doublet.amplitude", "must be finite"));
+        }
+        if d.repeat != 0.0 && !(d.repeat.is_finite() && d.repeat >= 2.0 * d.half_period) {
+            return Err(self.key_error(
+                "vehicle.doublet.repeat",
+                format!(
+                    "must be 0 (once) or ≥ 2 · half_period = {}, got {}",
+                    2.0 * d.half_period,
+                    d.repeat
+                ),
+            ));
+        }
+        let m = &v.sum_of_sines;
+        positive("vehicle.sum_of_sines.frequency_min", m.frequency_min)?;
+        positive("vehicle.sum_of_sines.period", m.period)?;
+        non_negative("vehicle.sum_of_sines.rms", m.rms)?;
+        if !(m.frequency_max.is_finite() && m.frequency_max > m.frequency_min) {
+            return Err(self.key_error(
+                "vehicle.sum_of_sines.frequency_max",
+                format!("must be > frequency_min = {}", m.frequency_min),
+            ));
+        }
+        let base = 2.0 * std::f64::consts::PI / m.period;
+        let available = (m.frequency_max / base).floor() - (m.frequency_min / base).ceil() + 1.0;
+        if m.count == 0 || (m.count as f64) > available {
+            return Err(self.key_error(
+                "vehicle.sum_of_sines.count",
+                format!(
+                    "must be ≥ 1 and ≤ {available} (the multiples of 2π/period in the band), got {}",
+                    m.count
+                ),
+            ));
+        }
+        if v.source == VehicleSource::Gamepad {
+            return Err(self.key_error(
+                "vehicle.source",
+                "the \"gamepad\" pilot source is not built yet (issue 7); use synthetic or recorded",
+            ));
+        }
+        let p = &self.prediction;
+        positive("prediction.dt", p.dt)?;
+        let ratio = p.dt / v.dt;
+        if (ratio - ratio.round()).abs() > 1e-9 || ratio.round() < 1.0 {
+            return Err(self.key_error(
+                "prediction.dt",
+                format!(
+                    "must be an integer multiple of vehicle.dt = {} s, got {} s",
+                    v.dt, p.dt
+                ),
+            ));
+        }
+        if p.horizon_steps == 0 {
+            return Err(self.key_error("prediction.horizon_steps", "must be ≥ 1"));
+        }
+        non_negative("prediction.edp.alpha", p.edp.alpha)?;
+        let helicopter = matches!(
+            v.source,
+            VehicleSource::Synthetic | VehicleSource::Recorded | VehicleSource::Gamepad
+        );
+        match p.method {
+            PredictionMethod::Pmp if !helicopter => {
+                return Err(self.key_error(
+                    "prediction.method",
+                    "\"pmp\" needs a helicopter source (synthetic, recorded or gamepad)",
+                ))
+            }
+            PredictionMethod::Preview if helicopter => {
+                return Err(self.key_error(
+                    "prediction.method",
+                    "\"preview\" needs a doublet or sum_of_sines source (a helicopter's future is unknown)",
+                ))
+            }
+            _ => {}
+        }
+        if let Err((field, message)) = self.controller.cwa.validate() {
+            return Err(self.key_error(&format!("controller.cwa.{field}"), message));
+        }
+        Ok(())
+    }
+}
+
+/// Deserialises `value` found at key path `prefix` with full-path error reporting.
+fn deserialize_at<T: DeserializeOwned>(
+    origins: &Origins,
+    prefix: &[String],
+    value: toml::Value,
+) -> Result<T, ScenarioError> {
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        let mut keys: Vec<String> = prefix.to_vec();
+        let mut shown: Vec<String> = prefix.to_vec();
+        for seg in e.path().iter() {
+            match seg {
+                serde_path_to_error::Segment::Map { key } => {
+                    keys.push(key.clone());
+                    shown.push(key.clone());
+                }
+                serde_path_to_error::Segment::Seq { index } => {
+                    if let Some(last) = shown.last_mut() {
+                        last.push_str(&format!("[{index}]"));
+                    }
+                }
+                _ => {}
+            }
+        }
+        let message = e.inner().message().to_string();
+        ScenarioError::Key {
+            file: origins.file_of(&keys).to_string(),
+            path: if shown.is_empty() {
+                "(top level)".to_string()
+            } else {
+                shown.join(".")
+            },
+            message,
+        }
+    })
+}

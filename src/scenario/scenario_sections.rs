@@ -1,0 +1,74 @@
+//! The typed sections of a scenario other than `[vehicle]` (which lives with the vehicle).
+
+use controller::prediction::{EdpSettings, PmpSettings};
+use controller::washout::CwaSettings;
+use serde::Deserialize;
+
+/// Which predictor produces ŷp.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PredictionMethod {
+    /// Pilot-model prediction (section 5.2.2, Fig. 7); needs a helicopter source.
+    Pmp,
+    /// Exponential decay prediction, eq. (16).
+    Edp,
+    /// The exact future of a doublet or sum-of-sines source.
+    Preview,
+}
+
+/// The `[prediction]` section.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PredictionSettings {
+    /// The predictor.
+    pub method: PredictionMethod,
+    /// Samples N of ŷp (Table 1: 409).
+    pub horizon_steps: usize,
+    /// Spacing of the samples, s (Table 1: 0.012); an integer multiple of `vehicle.dt`.
+    pub dt: f64,
+    /// Used when `method = "edp"`.
+    pub edp: EdpSettings,
+    /// Used when `method = "pmp"`.
+    pub pmp: PmpSettings,
+}
+
+/// Which controller drives the motion channel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerKind {
+    /// The model predictive motion cueing algorithm (section 3).
+    Mpmca,
+    /// The classic washout algorithm (appendix A).
+    Cwa,
+}
+
+/// The `[controller]` section.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSettings {
+    /// The controller used.
+    pub kind: ControllerKind,
+    /// The MPMCA's settings, opaque here: read them with
+    /// `Scenario::section::<YourConfig>("controller.mpmca")`.
+    pub mpmca: toml::Table,
+    /// The CWA's settings.
+    pub cwa: CwaSettings,
+}
+
+/// How time advances.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ClockMode {
+    /// As fast as possible, bit-reproducible.
+    Lockstep,
+    /// Paced by the plant, deadlines enforced.
+    Realtime,
+}
+
+/// The `[clock]` section.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClockSettings {
+    /// Lockstep or real time.
+    pub mode: ClockMode,
+}

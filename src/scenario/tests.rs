@@ -1,0 +1,225 @@
+//! Scenario loading: defaults, overrides, registry, and errors that name key path and file.
+
+use super::*;
+use crate::vehicle::{Channel, VehicleSource};
+
+const USER: &str = "my_scenario.toml";
+
+fn key_error(result: Result<Scenario, ScenarioError>) -> (String, String, String) {
+    match result {
+        Err(ScenarioError::Key {
+            file,
+            path,
+            message,
+        }) => (file, path, message),
+        other => panic!("expected a key error, got {other:?}"),
+    }
+}
+
+#[test]
+fn embedded_default_is_the_issue_7_session() {
+    let s = Scenario::default_embedded();
+    // Issue 7 / Table 1: 60 s hover, 6 ms vehicle, N = 409 at 12 ms, synthetic pilot, PMP,
+    // MPMCA with OM, lockstep.
+    assert_eq!(s.name, "default");
+    assert_eq!(s.duration, 60.0);
+    assert_eq!(s.vehicle.dt, 0.006);
+    assert_eq!(s.vehicle.source, VehicleSource::Synthetic);
+    assert_eq!(s.prediction.method, PredictionMethod::Pmp);
+    assert_eq!(s.prediction.horizon_steps, 409);
+    assert_eq!(s.prediction.dt, 0.012);
+    assert_eq!(s.controller.kind, ControllerKind::Mpmca);
+    assert_eq!(
+        s.controller.mpmca.get("oscillation_model"),
+        Some(&toml::Value::Boolean(true))
+    );
+    assert_eq!(s.clock.mode, ClockMode::Lockstep);
+}
+
+#[test]
+fn embedded_settings_equal_the_types_documented_defaults() {
+    let s = Scenario::default_embedded();
+    // The Default impls document the same numbers as default.toml; keep them in step.
+    assert_eq!(
+        s.controller.cwa,
+        controller::washout::CwaSettings::default()
+    );
+    assert_eq!(
+        s.prediction.edp,
+        controller::prediction::EdpSettings::default()
+    );
+    assert_eq!(
+        s.prediction.pmp,
+        controller::prediction::PmpSettings::default()
+    );
+}
+
+#[test]
+fn every_registered_scenario_loads_and_carries_its_name() {
+    let entries = registry();
+    assert!(
+        entries.len() >= 13,
+        "4 hover + 3 × (2 doublets + 1 multisine)"
+    );
+    for e in entries {
+        let s = by_name(&e.name).unwrap_or_else(|err| panic!("{}: {err}", e.name));
+        assert_eq!(s.name, e.name);
+    }
+    let d = by_name("doublet-fz-no-om").unwrap();
+    assert_eq!(d.vehicle.source, VehicleSource::Doublet);
+    assert_eq!(d.vehicle.doublet.channel, Channel::Fz);
+    assert_eq!(
+        d.controller.mpmca.get("oscillation_model"),
+        Some(&toml::Value::Boolean(false))
+    );
+    assert_eq!(
+        by_name("hover-cwa").unwrap().controller.kind,
+        ControllerKind::Cwa
+    );
+}
+
+#[test]
+fn a_users_file_overrides_only_what_it_names() {
+    let s = from_overlay_str(
+        "duration = 5.0\n[vehicle]\nseed = 42\n[vehicle.synthetic]\nremnant_rms = [0.0, 0.1, 0.2, 0.3]\n\
+         [prediction]\nmethod = \"edp\"\n[prediction.edp]\nalpha = 0.5\n[clock]\nmode = \"realtime\"\n\
+         [plant]\ntransport_delay = 0.048\n",
+        USER,
+    )
+    .unwrap();
+    assert_eq!(s.duration, 5.0);
+    assert_eq!(s.vehicle.seed, 42);
+    assert_eq!(s.vehicle.synthetic.remnant_rms, [0.0, 0.1, 0.2, 0.3]);
+    assert_eq!(s.prediction.method, PredictionMethod::Edp);
+    assert_eq!(s.prediction.edp.alpha, 0.5);
+    assert_eq!(s.clock.mode, ClockMode::Realtime);
+    assert_eq!(
+        s.plant.get("transport_delay"),
+        Some(&toml::Value::Float(0.048))
+    );
+    // Untouched siblings keep the default file's values.
+    assert_eq!(s.vehicle.dt, 0.006);
+    assert_eq!(s.vehicle.synthetic.parameter_spread, 0.15);
+    assert_eq!(s.prediction.horizon_steps, 409);
+    assert_eq!(s.name, "default");
+}
+
+#[test]
+fn a_users_file_can_start_from_a_registered_scenario() {
+    let s = from_overlay_str("base = \"hover-cwa\"\nduration = 2.0\n", USER).unwrap();
+    assert_eq!(s.controller.kind, ControllerKind::Cwa);
+    assert_eq!(s.duration, 2.0);
+    let (file, path, msg) = key_error(from_overlay_str("base = \"nope\"\n", USER));
+    assert_eq!((file.as_str(), path.as_str()), (USER, "base"));
+    assert!(msg.contains("hover-cwa"), "{msg}");
+}
+
+#[test]
+fn unknown_key_is_named_with_its_path_and_file() {
+    let (file, path, msg) = key_error(from_overlay_str(
+        "[vehicle.synthetic]\nremnant_rmz = [0.0, 0.0, 0.0, 0.0]\n",
+        USER,
+    ));
+    assert_eq!(file, USER);
+    assert_eq!(path, "vehicle.synthetic.remnant_rmz");
+    assert!(msg.contains("unknown field"), "{msg}");
+    let (_, path, _) = key_error(from_overlay_str("durashun = 3.0\n", USER));
+    assert_eq!(path, "durashun");
+}
+
+#[test]
+fn wrong_type_is_named_with_its_path_and_file() {
+    let (file, path, msg) = key_error(from_overlay_str(
+        "[prediction]\nhorizon_steps = \"409\"\n",
+        USER,
+    ));
+    assert_eq!(
+        (file.as_str(), path.as_str()),
+        (USER, "prediction.horizon_steps")
+    );
+    assert!(msg.contains("invalid type"), "{msg}");
+    let (_, path, _) = key_error(from_overlay_str(
+        "[vehicle.synthetic]\nremnant_rms = [0.0, \"x\", 0.0, 0.0]\n",
+        USER,
+    ));
+    assert_eq!(path, "vehicle.synthetic.remnant_rms[1]");
+}
+
+#[test]
+fn wrong_value_is_named_with_its_path_and_file() {
+    let (file, path, msg) = key_error(from_overlay_str("[vehicle]\ndt = -0.006\n", USER));
+    assert_eq!((file.as_str(), path.as_str()), (USER, "vehicle.dt"));
+    assert!(msg.contains("> 0"), "{msg}");
+    let (_, path, msg) = key_error(from_overlay_str("[controller]\nkind = \"lqr\"\n", USER));
+    assert_eq!(path, "controller.kind");
+    assert!(msg.contains("unknown variant"), "{msg}");
+    // 10 ms is not a multiple of 6 ms.
+    let (_, path, _) = key_error(from_overlay_str("[prediction]\ndt = 0.010\n", USER));
+    assert_eq!(path, "prediction.dt");
+    let (_, path, _) = key_error(from_overlay_str(
+        "[controller.cwa]\ntilt_angle_max = 2.0\n",
+        USER,
+    ));
+    assert_eq!(path, "controller.cwa.tilt_angle_max");
+    // PMP needs a helicopter.
+    let (_, path, _) = key_error(from_overlay_str("[vehicle]\nsource = \"doublet\"\n", USER));
+    assert_eq!(path, "prediction.method");
+    // 15 multiples of 2π/period between 0.3 and 0.5 rad/s do not exist for period = 20 s.
+    let (_, path, _) = key_error(from_overlay_str(
+        "[vehicle]\nsource = \"sum_of_sines\"\n[prediction]\nmethod = \"preview\"\n\
+         [vehicle.sum_of_sines]\nfrequency_max = 0.5\n",
+        USER,
+    ));
+    assert_eq!(path, "vehicle.sum_of_sines.count");
+}
+
+#[test]
+fn syntax_error_names_the_file_and_line() {
+    match from_overlay_str("[vehicle\nseed = 1\n", USER) {
+        Err(ScenarioError::Syntax { file, message }) => {
+            assert_eq!(file, USER);
+            assert!(message.contains("line 1"), "{message}");
+        }
+        other => panic!("expected a syntax error, got {other:?}"),
+    }
+}
+
+#[test]
+fn opaque_sections_deserialise_with_named_errors() {
+    #[derive(serde::Deserialize, Debug)]
+    #[serde(deny_unknown_fields)]
+    struct Mpmca {
+        oscillation_model: bool,
+    }
+    let s = Scenario::default_embedded();
+    let m: Mpmca = s.section("controller.mpmca").unwrap();
+    assert!(m.oscillation_model);
+    let s = from_overlay_str("[controller.mpmca]\noscillation_model = 1\n", USER).unwrap();
+    match s.section::<Mpmca>("controller.mpmca") {
+        Err(ScenarioError::Key { file, path, .. }) => {
+            assert_eq!(
+                (file.as_str(), path.as_str()),
+                (USER, "controller.mpmca.oscillation_model")
+            )
+        }
+        other => panic!("expected a key error, got {other:?}"),
+    }
+}
+
+#[test]
+fn resolve_takes_names_then_files_and_lists_names_otherwise() {
+    assert_eq!(
+        resolve("hover-edp").unwrap().prediction.method,
+        PredictionMethod::Edp
+    );
+    let dir = std::env::temp_dir().join(format!("cuebench-scenario-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("s.toml");
+    std::fs::write(&f, "[vehicle]\nseed = 9\n").unwrap();
+    assert_eq!(resolve(f.to_str().unwrap()).unwrap().vehicle.seed, 9);
+    std::fs::remove_dir_all(&dir).unwrap();
+    match resolve("no-such-thing") {
+        Err(ScenarioError::UnknownName { known, .. }) => assert!(known.contains("default")),
+        other => panic!("expected UnknownName, got {other:?}"),
+    }
+}
