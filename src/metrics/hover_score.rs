@@ -28,7 +28,12 @@ mod tests {
     fn matches_a_hand_computation() {
         // dt = 1 s, start = 1 s, samples j = 0..=3, T = 3 s: D = (1/2)·(‖v1‖ + ‖v2‖ + ‖v3‖)
         // = (1/2)·(5 + 2 + 0) = 3.5 (sample 0 excluded, as eq. (29) excludes the first 5 s).
-        let v = [[100.0, 0.0, 0.0], [3.0, 4.0, 0.0], [0.0, 0.0, -2.0], [0.0, 0.0, 0.0]];
+        let v = [
+            [100.0, 0.0, 0.0],
+            [3.0, 4.0, 0.0],
+            [0.0, 0.0, -2.0],
+            [0.0, 0.0, 0.0],
+        ];
         assert_eq!(hover_score(&v, 1.0, 1.0), Some(3.5));
         assert_eq!(hover_score(&v[..2], 1.0, 1.0), None);
     }
@@ -36,13 +41,12 @@ mod tests {
     #[test]
     fn paper_normalisation_of_a_constant_speed() {
         // 60 s at 6 ms with a constant 0.5 m/s. Eq. (29) as printed: (1/55) Σ_{j=833}^{10000}
-        // 0.006 · 0.5 = 9168 · 0.003 / 55 = 0.50008; the exact span (55.002 s, since 5/0.006 is
-        // not an integer) gives 0.50005. Both are 0.5 to 1e-4.
+        // 0.006 · 0.5 = 9168 · 0.003 / 55 = 0.50007; the exact span (55.002 s, since 5/0.006 is
+        // not an integer) gives 0.500055. Both are 0.5 to 1e-4.
         let v = vec![[0.3, 0.4, 0.0]; 10_001];
         let d = hover_score(&v, 0.006, 5.0).unwrap();
         let paper = 9168.0 * 0.006 * 0.5 / 55.0;
         assert!((d - paper).abs() < 1e-4, "{d} vs {paper}");
         assert!((d - 0.5).abs() < 1e-4, "{d}");
     }
-}
 }
