@@ -2,5 +2,6 @@
 //! benchmarks share (scenarios, the vehicle simulation, metrics, run folders).
 
 pub mod metrics;
+pub mod run_folder;
 pub mod scenario;
 pub mod vehicle;

@@ -1,0 +1,13 @@
+//! Run folders: `recording.csv` (every signal per control cycle), `summary.json` (metrics),
+//! `scenario.toml` (what ran) and PNG plots.
+
+mod cycle_record;
+mod recording_csv;
+#[allow(clippy::module_inception)]
+mod run_folder;
+mod summary;
+
+pub use cycle_record::CycleRecord;
+pub use recording_csv::{recording_header, RecordingWriter};
+pub use run_folder::{utc_timestamp, RunFolder, RECORDING_FILE, SCENARIO_FILE, SUMMARY_FILE};
+pub use summary::{AxisValues, ChannelValues, RunInfo, Summary};
