@@ -2,6 +2,7 @@
 //! benchmarks share (scenarios, the vehicle simulation, metrics, run folders).
 
 pub mod metrics;
+pub mod plot;
 pub mod run_folder;
 pub mod scenario;
 pub mod vehicle;

@@ -1,2 +1,12 @@
-//! models crate: see ARCHITECTURE.md.
+//! models crate: pure-math models of cuebench (LTI toolkit, R44 hover helicopter, pilot model,
+//! oscillation model, EDP, washout filters, CMS kinematics). No I/O, no clocks: see
+//! ARCHITECTURE.md.
+
 pub mod cms;
+pub mod helicopter;
+pub mod lti;
+
+pub mod edp;
+pub mod oscillation;
+pub mod pilot;
+pub mod washout_filters;
