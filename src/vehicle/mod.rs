@@ -1,9 +1,24 @@
-//! The vehicle node's simulation: the helicopter driven by a pilot source, or a direct
-//! excitation reference.
+//! The vehicle node's simulation: the helicopter driven by a pilot source (synthetic or
+//! recorded), or a direct excitation reference, with its predictor (PMP, EDP or preview).
 
+mod coloured_noise;
+mod excitation;
+mod recorded_inputs;
+mod synthetic_pilot;
+mod vehicle_error;
 mod vehicle_settings;
+mod vehicle_sim;
 
+pub use coloured_noise::ColouredNoise;
+pub use excitation::{Excitation, SumOfSines, REST};
+pub use recorded_inputs::{RecordedInputs, RECORDED_HEADER};
+pub use synthetic_pilot::{perturbed_parameters, PilotCommand, SyntheticPilot};
+pub use vehicle_error::VehicleError;
 pub use vehicle_settings::{
     Channel, DoubletSettings, RecordedPilotSettings, SumOfSinesSettings, SyntheticPilotSettings,
     VehicleSettings, VehicleSource,
 };
+pub use vehicle_sim::{ReferenceFrame, Vehicle};
+
+#[cfg(test)]
+mod tests;

@@ -3,10 +3,12 @@
 
 mod pilot_model_prediction;
 mod prediction_settings;
+mod sparse_stepper;
 
 pub use models::edp::{ExponentialDecayPrediction, REST_REFERENCE};
 pub use pilot_model_prediction::{PilotModelPrediction, PredictionError};
 pub use prediction_settings::{EdpSettings, InputOffset, PmpSettings};
+pub use sparse_stepper::SparseStepper;
 
 #[cfg(test)]
 mod tests;

@@ -8,6 +8,7 @@ use models::lti::LtiError;
 use models::pilot::{PilotModel, PilotParameters, PilotSettings, PilotState};
 
 use super::prediction_settings::{InputOffset, PmpSettings};
+use super::sparse_stepper::SparseStepper;
 
 /// A PMP could not be built.
 #[derive(Debug, thiserror::Error)]
@@ -31,15 +32,17 @@ pub enum PredictionError {
 ///   output, so ŷp[0] equals the current reference ŷ (continuity).
 ///
 /// The helicopter state is the continuous-time state of the model, so a state from a main
-/// simulation at another step (6 ms) copies exactly. Allocation-free after construction.
+/// simulation at another step (6 ms) copies exactly. The prediction steps a sparse copy of the
+/// discrete model ([`SparseStepper`]). Allocation-free after construction except for the copy
+/// of the pilot state (the models crate's derived `Clone`).
 #[derive(Debug, Clone)]
 pub struct PilotModelPrediction {
-    helicopter: HelicopterStepper,
+    helicopter: SparseStepper,
     pilot: PilotModel,
     offset: InputOffset,
     estimate: PilotState,
     model_input: ControlInputs,
-    prediction_helicopter: HelicopterState,
+    prediction_helicopter: Vec<f64>,
     prediction_pilot: PilotState,
     dt: f64,
 }
@@ -62,8 +65,9 @@ impl PilotModelPrediction {
         let helicopter = HelicopterStepper::new(model, &HelicopterStepperSettings { dt })?;
         let pilot = PilotModel::new(pilot, &PilotSettings { dt })?;
         let estimate = pilot.rest_state();
+        let helicopter = SparseStepper::new(&helicopter);
         Ok(Self {
-            prediction_helicopter: helicopter.trim_state(),
+            prediction_helicopter: vec![0.0; helicopter.n_states()],
             prediction_pilot: estimate.clone(),
             helicopter,
             pilot,
@@ -103,9 +107,7 @@ impl PilotModelPrediction {
         applied: &ControlInputs,
         out: &mut [[f64; 6]],
     ) {
-        self.prediction_helicopter
-            .vector_mut()
-            .copy_from_slice(state.vector());
+        self.prediction_helicopter.copy_from_slice(state.vector());
         self.prediction_pilot.clone_from(&self.estimate);
         let offset = match self.offset {
             InputOffset::Constant => sub(applied, &self.model_input),

@@ -1,0 +1,132 @@
+//! The vehicle: continuity, determinism, replay, preview, and a stable synthetic hover.
+
+use super::*;
+use crate::scenario::{by_name, from_overlay_str, Scenario};
+
+fn frames(s: &Scenario, cycles: usize) -> Vec<ReferenceFrame> {
+    let mut v = Vehicle::from_scenario(s).unwrap();
+    (0..cycles).map(|_| v.next_cycle().clone()).collect()
+}
+
+#[test]
+fn default_vehicle_sends_continuous_pmp_predictions_every_cycle() {
+    // 3 s of the default scenario (synthetic pilot, PMP): N = 409 rows at 12 ms, and row 0
+    // equals ŷ at every cycle (δd continuity, Fig. 7).
+    let s = Scenario::default_embedded();
+    let f = frames(&s, 250);
+    for (j, fr) in f.iter().enumerate() {
+        assert_eq!(fr.prediction.len(), 409);
+        assert!((fr.time - j as f64 * 0.012).abs() < 1e-12);
+        for c in 0..6 {
+            assert!(
+                (fr.prediction[0][c] - fr.reference[c]).abs() < 1e-12,
+                "cycle {j} channel {c}"
+            );
+        }
+    }
+    // The synthetic pilot is not the prediction model: after 2 s the 1 s-ahead prediction
+    // differs from what happened (but stays within 1 m/s² / 0.2 rad/s of it).
+    let (a, b) = (&f[150], &f[150 + 83]);
+    let diff: Vec<f64> = (0..6)
+        .map(|c| (a.prediction[83][c] - b.reference[c]).abs())
+        .collect();
+    assert!(diff.iter().any(|d| *d > 1e-6), "{diff:?}");
+    assert!(
+        diff[..3].iter().all(|d| *d < 1.0) && diff[3..].iter().all(|d| *d < 0.2),
+        "{diff:?}"
+    );
+}
+
+#[test]
+fn same_seed_same_flight_other_seed_other_flight() {
+    let s = Scenario::default_embedded();
+    let a = frames(&s, 100);
+    let b = frames(&s, 100);
+    assert_eq!(a, b);
+    let other = from_overlay_str("[vehicle]\nseed = 2\n", "seed2.toml").unwrap();
+    let c = frames(&other, 100);
+    assert_ne!(a.last().unwrap().reference, c.last().unwrap().reference);
+}
+
+#[test]
+fn synthetic_pilot_hovers_stably_for_a_minute() {
+    // The perturbed pilot must keep the (unstable, integrating) helicopter in hover: body
+    // speed stays below 2 m/s and attitude rates below 0.5 rad/s over 60 s (EDP: the
+    // predictor does not matter here and PMP would cost 5000 prediction runs).
+    let s = from_overlay_str("[prediction]\nmethod = \"edp\"\n", "edp.toml").unwrap();
+    let mut v = Vehicle::from_scenario(&s).unwrap();
+    let mut max_speed: f64 = 0.0;
+    let mut max_rate: f64 = 0.0;
+    for _ in 0..5000 {
+        let f = v.next_cycle();
+        let u = f.helicopter_velocity;
+        max_speed = max_speed.max((u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt());
+        max_rate = max_rate.max(f.reference[3].abs().max(f.reference[4].abs()));
+    }
+    assert!(
+        max_speed < 2.0 && max_rate < 0.5,
+        "speed {max_speed} rate {max_rate}"
+    );
+    assert!(
+        max_speed > 0.01,
+        "the remnant and gusts must move it: {max_speed}"
+    );
+}
+
+#[test]
+fn replaying_the_applied_inputs_reproduces_the_flight_bit_for_bit() {
+    let s = from_overlay_str("duration = 2.0\n", "short.toml").unwrap();
+    let mut v = Vehicle::from_scenario(&s).unwrap();
+    let flown: Vec<ReferenceFrame> = (0..150).map(|_| v.next_cycle().clone()).collect();
+    let csv = RecordedInputs {
+        dt: 0.006,
+        inputs: v.applied_log().to_vec(),
+    }
+    .to_csv();
+    let recorded = RecordedInputs::parse(&csv, "flown.csv", 0.006).unwrap();
+    let mut settings = s.vehicle.clone();
+    settings.source = VehicleSource::Recorded;
+    let mut r = Vehicle::new(&settings, &s.prediction, Some(recorded), 2.0).unwrap();
+    for (j, f) in flown.iter().enumerate() {
+        assert_eq!(r.next_cycle(), f, "cycle {j}");
+    }
+}
+
+#[test]
+fn preview_of_an_excitation_is_its_exact_future() {
+    let s = by_name("doublet-fy").unwrap();
+    let e = Excitation::Doublet(s.vehicle.doublet.clone());
+    let f = frames(&s, 10);
+    let last = f.last().unwrap();
+    for i in [0, 100, 408] {
+        assert_eq!(last.prediction[i], e.value(last.time + i as f64 * 0.012));
+    }
+    // 1 m/s² doublet from 2 s: at t = 0.108 s + 2 s ahead (row 158 → 2.004 s) it is +1.
+    assert_eq!(f[9].prediction[158][1], 1.0);
+    assert!(last.helicopter_velocity[0].is_nan());
+}
+
+#[test]
+fn recorded_fixture_loads_and_covers_a_minute() {
+    // fixtures/pilot/hover_synthetic_seed1.csv: the applied inputs of the default synthetic
+    // pilot (seed 1), made by `cargo run --example record_synthetic_pilot`.
+    let s = by_name("hover-recorded").unwrap();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(&s.vehicle.recorded.file);
+    let r = RecordedInputs::read(&path, 0.006).unwrap();
+    assert!(r.duration() >= 60.0, "{}", r.duration());
+    // Its first 2 s match the live synthetic flight to the fixture's 9 significant digits.
+    let live = frames(&Scenario::default_embedded(), 150);
+    let mut settings = s.vehicle.clone();
+    settings.source = VehicleSource::Recorded;
+    let mut v = Vehicle::new(&settings, &s.prediction, Some(r), 60.0).unwrap();
+    for f in &live {
+        let g = v.next_cycle();
+        for c in 0..6 {
+            assert!(
+                (g.reference[c] - f.reference[c]).abs() < 1e-6,
+                "t {} c {c}",
+                f.time
+            );
+        }
+    }
+}
