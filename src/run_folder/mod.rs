@@ -5,9 +5,14 @@ mod cycle_record;
 mod recording_csv;
 #[allow(clippy::module_inception)]
 mod run_folder;
+mod run_plots;
 mod summary;
 
 pub use cycle_record::CycleRecord;
 pub use recording_csv::{recording_header, RecordingWriter};
 pub use run_folder::{utc_timestamp, RunFolder, RECORDING_FILE, SCENARIO_FILE, SUMMARY_FILE};
+pub use run_plots::write_run_plots;
 pub use summary::{AxisValues, ChannelValues, RunInfo, Summary};
+
+#[cfg(test)]
+mod tests;
