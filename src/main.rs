@@ -44,6 +44,8 @@ enum Bench {
     Plant(cli::bench_plant::Args),
     /// RSI and reference-channel encode/decode time.
     Rsi(cli::bench_rsi::Args),
+    /// Vehicle node cycle (helicopter, synthetic pilot, PMP/EDP) and CWA cycle time.
+    Vehicle(cli::bench_vehicle::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -56,6 +58,7 @@ fn main() -> std::process::ExitCode {
         Command::Bench(Bench::Mpc(a)) => cli::bench_mpc::run(a),
         Command::Bench(Bench::Plant(a)) => cli::bench_plant::run(a),
         Command::Bench(Bench::Rsi(a)) => cli::bench_rsi::run(a),
+        Command::Bench(Bench::Vehicle(a)) => cli::bench_vehicle::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

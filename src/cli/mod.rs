@@ -6,4 +6,5 @@ pub mod analyze_pilot;
 pub mod bench_mpc;
 pub mod bench_plant;
 pub mod bench_rsi;
+pub mod bench_vehicle;
 pub mod run;
