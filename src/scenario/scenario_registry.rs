@@ -50,16 +50,16 @@ pub fn registry() -> Vec<ScenarioEntry> {
         },
     ];
     for ch in EXCITED_CHANNELS {
-        for (suffix, om) in [("", true), ("-no-om", false)] {
+        for (suffix, om) in [("", "{ included = {} }"), ("-no-om", "\"excluded\"")] {
             entries.push(ScenarioEntry {
                 name: format!("doublet-{ch}{suffix}"),
                 summary: format!(
                     "1 m/s² doublets in {ch} every 10 s, MPMCA {} OM (Table 3, Fig. 4/5)",
-                    if om { "with" } else { "without" }
+                    if suffix.is_empty() { "with" } else { "without" }
                 ),
                 overlay: format!(
                     "name = \"doublet-{ch}{suffix}\"\n\
-                     description = \"doublets in {ch}, preview prediction, MPMCA, OM {om}\"\n\
+                     description = \"doublets in {ch}, preview prediction, MPMCA{suffix}\"\n\
                      duration = 30.0\n\
                      [vehicle]\nsource = \"doublet\"\n\
                      [vehicle.doublet]\nchannel = \"{ch}\"\n\
@@ -80,7 +80,7 @@ pub fn registry() -> Vec<ScenarioEntry> {
                  [vehicle]\nsource = \"sum_of_sines\"\n\
                  [vehicle.sum_of_sines]\nchannel = \"{ch}\"\n\
                  [prediction]\nmethod = \"preview\"\n\
-                 [controller.mpmca]\noscillation_model = false\n"
+                 [controller.mpmca]\noscillation_model = \"excluded\"\n"
             ),
         });
     }

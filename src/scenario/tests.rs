@@ -29,10 +29,9 @@ fn embedded_default_is_the_issue_7_session() {
     assert_eq!(s.prediction.horizon_steps, 409);
     assert_eq!(s.prediction.dt, 0.012);
     assert_eq!(s.controller.kind, ControllerKind::Mpmca);
-    assert_eq!(
-        s.controller.mpmca.get("oscillation_model"),
-        Some(&toml::Value::Boolean(true))
-    );
+    assert!(s.controller.mpmca["oscillation_model"]
+        .as_table()
+        .is_some_and(|t| t.contains_key("included")));
     assert_eq!(s.clock.mode, ClockMode::Lockstep);
 }
 
@@ -70,7 +69,7 @@ fn every_registered_scenario_loads_and_carries_its_name() {
     assert_eq!(d.vehicle.doublet.channel, Channel::Fz);
     assert_eq!(
         d.controller.mpmca.get("oscillation_model"),
-        Some(&toml::Value::Boolean(false))
+        Some(&toml::Value::String("excluded".into()))
     );
     assert_eq!(
         by_name("hover-cwa").unwrap().controller.kind,
@@ -186,14 +185,29 @@ fn syntax_error_names_the_file_and_line() {
 
 #[test]
 fn opaque_sections_deserialise_with_named_errors() {
+    // Mirrors the shape of the controller's `MpcConfig::oscillation_model` (an externally
+    // tagged enum), which the integrator deserialises from `controller.mpmca`.
+    #[derive(serde::Deserialize, Debug, PartialEq)]
+    #[serde(rename_all = "snake_case")]
+    enum Om {
+        Included(toml::Table),
+        Excluded,
+    }
     #[derive(serde::Deserialize, Debug)]
     #[serde(deny_unknown_fields)]
     struct Mpmca {
-        oscillation_model: bool,
+        oscillation_model: Om,
     }
     let s = Scenario::default_embedded();
     let m: Mpmca = s.section("controller.mpmca").unwrap();
-    assert!(m.oscillation_model);
+    assert_eq!(m.oscillation_model, Om::Included(toml::Table::new()));
+    let s = from_overlay_str(
+        "[controller.mpmca]\noscillation_model = \"excluded\"\n",
+        USER,
+    )
+    .unwrap();
+    let m: Mpmca = s.section("controller.mpmca").unwrap();
+    assert_eq!(m.oscillation_model, Om::Excluded);
     let s = from_overlay_str("[controller.mpmca]\noscillation_model = 1\n", USER).unwrap();
     match s.section::<Mpmca>("controller.mpmca") {
         Err(ScenarioError::Key { file, path, .. }) => {
