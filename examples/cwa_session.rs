@@ -58,7 +58,7 @@ fn main() -> anyhow::Result<()> {
         &RunInfo {
             scenario: scenario.name.clone(),
             controller: "cwa".into(),
-            prediction: format!("{:?}", scenario.prediction.method).to_lowercase(),
+            prediction: scenario.prediction_label(),
             cycle_dt: scenario.prediction.dt,
             wall_time: start.elapsed().as_secs_f64(),
             hover_score_start: 5.0,

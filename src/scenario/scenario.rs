@@ -139,6 +139,23 @@ impl Scenario {
         deserialize_at(&self.origins, &keys, value)
     }
 
+    /// Short label of the controller: "mpmca" or "cwa".
+    pub fn controller_label(&self) -> &'static str {
+        match self.controller.kind {
+            super::scenario_sections::ControllerKind::Mpmca => "mpmca",
+            super::scenario_sections::ControllerKind::Cwa => "cwa",
+        }
+    }
+
+    /// Short label of the predictor: "pmp", "edp α=2.5" or "preview".
+    pub fn prediction_label(&self) -> String {
+        match self.prediction.method {
+            PredictionMethod::Pmp => "pmp".into(),
+            PredictionMethod::Edp => format!("edp α={}", self.prediction.edp.alpha),
+            PredictionMethod::Preview => "preview".into(),
+        }
+    }
+
     /// The merged TOML of this scenario (for the run folder: what exactly ran).
     pub fn merged_toml(&self) -> String {
         toml::to_string(&self.origins.merged).unwrap_or_default()

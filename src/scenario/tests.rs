@@ -33,6 +33,12 @@ fn embedded_default_is_the_issue_7_session() {
         .as_table()
         .is_some_and(|t| t.contains_key("included")));
     assert_eq!(s.clock.mode, ClockMode::Lockstep);
+    assert_eq!(
+        (s.controller_label(), s.prediction_label().as_str()),
+        ("mpmca", "pmp")
+    );
+    let e = by_name("hover-edp").unwrap();
+    assert_eq!(e.prediction_label(), "edp α=2.5");
 }
 
 #[test]
