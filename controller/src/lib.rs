@@ -11,6 +11,7 @@ pub mod dims;
 pub mod grid;
 pub mod oscillation_model;
 pub mod output_model;
+pub mod prediction;
 pub mod qp;
 pub mod qp_builder;
 pub mod riccati;
@@ -18,6 +19,7 @@ pub mod rti;
 pub mod safety_filter;
 pub mod solver;
 pub mod stand_in_model;
+pub mod washout;
 
 pub use admm_solver::{AdmmSettings, AdmmSolver};
 pub use clarabel_solver::{ClarabelSettings, ClarabelSolver};

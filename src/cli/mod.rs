@@ -8,4 +8,5 @@ pub mod bench_plant;
 pub mod bench_rsi;
 pub mod identify;
 mod identify_csv;
+pub mod bench_vehicle;
 pub mod run;

@@ -1,0 +1,8 @@
+//! The `cuebench` library: what the binary's subcommands, the end-to-end tests and the
+//! benchmarks share (scenarios, the vehicle simulation, metrics, run folders).
+
+pub mod metrics;
+pub mod plot;
+pub mod run_folder;
+pub mod scenario;
+pub mod vehicle;
