@@ -1,0 +1,185 @@
+//! The compliant six-axis cabin mount: a spring and a damper on each of the six relative
+//! coordinates between the cabin-axis bracket and the cabin body, [x, y, z, roll, pitch, yaw]
+//! along/about the head-frame axes (x forward, y right, z down) at the cabin's centre of mass.
+//! The springs and dampers are **forces** (N/m, N·s/m, N·m/rad, N·m·s/rad), integrated
+//! implicitly by rapier's multibody (joint springs and joint damping), not rapier's
+//! acceleration-based motors, whose gains scale with the whole multibody.
+//!
+//! With the mount frame at the centre of mass, the translational coordinates are decoupled from
+//! the rotational ones (base held still), so each axis is a single-degree-of-freedom oscillator
+//! of mass m (translations) or inertia I_ii (rotations). Stiffness and damping are chosen so that
+//! the *discrete* motion rapier integrates (implicit spring and damper, symplectic position
+//! update, one substep) has exactly the configured continuous-time poles s = −ζω ± iω√(1−ζ²):
+//! the implicit integrator alone would add about ωΔt/2 of damping (≈ 0.012 at 24 rad/s, 1 ms).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::PlantError;
+
+/// Names of the six mount axes, in order.
+pub const MOUNT_AXIS_NAMES: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
+
+/// One mount axis as a second-order mode: natural frequency and damping ratio.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MountMode {
+    /// Undamped natural frequency ω (rad/s), > 0.
+    pub frequency_rad_s: f64,
+    /// Damping ratio ζ (dimensionless), in [0, 1).
+    pub damping_ratio: f64,
+}
+
+/// Configuration of the cabin mount.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MountConfig {
+    /// Modes of the six axes [x, y, z, roll, pitch, yaw] (head-frame axes at the cabin centre of
+    /// mass), with the arm held still. Default: x 24.2 rad/s ζ 0.13, y 21.1 / 0.06,
+    /// z 27.0 / 0.10 (the OM denominator poles of the paper's Table 2, as corrected in
+    /// DESIGN.md section 4), rotations 60 rad/s ζ 0.2 (well above the translational modes so
+    /// that the identified head-point OM stays second order).
+    pub axes: [MountMode; 6],
+}
+
+impl Default for MountConfig {
+    fn default() -> Self {
+        let m = |w: f64, z: f64| MountMode {
+            frequency_rad_s: w,
+            damping_ratio: z,
+        };
+        MountConfig {
+            axes: [
+                m(24.2, 0.13),
+                m(21.1, 0.06),
+                m(27.0, 0.10),
+                m(60.0, 0.2),
+                m(60.0, 0.2),
+                m(60.0, 0.2),
+            ],
+        }
+    }
+}
+
+impl MountConfig {
+    /// A stiff mount (every axis 400 rad/s, ζ 0.7): the cabin follows the arm almost rigidly,
+    /// for comparisons with the kinematic model (`--rigid` benchmarks, rigid-body tests).
+    pub fn stiff() -> MountConfig {
+        MountConfig {
+            axes: [MountMode {
+                frequency_rad_s: 400.0,
+                damping_ratio: 0.7,
+            }; 6],
+        }
+    }
+}
+
+/// Spring stiffness and damping of one mount axis, in force units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct MountGains {
+    /// N/m (translations) or N·m/rad (rotations).
+    pub stiffness: f64,
+    /// N·s/m or N·m·s/rad.
+    pub damping: f64,
+}
+
+/// Stiffness and damping of a single-degree-of-freedom oscillator of generalised mass `mass`
+/// such that rapier's one-substep update
+///   (m + Δt c + Δt² k) (v⁺ − v) = −Δt (k (x − r) + Δt k v + c v),   x⁺ = x + Δt v⁺
+/// has the discrete poles z = exp(sΔt) of s = −ζω ± iω√(1−ζ²). From det = m / (m + Δt c + Δt² k)
+/// = |z|² and trace = (2m + Δt c) / (m + Δt c + Δt² k) = 2|z| cos(ω_d Δt).
+pub(crate) fn discrete_gains(
+    mode: &MountMode,
+    mass: f64,
+    dt: f64,
+    axis: usize,
+) -> Result<MountGains, PlantError> {
+    let w = mode.frequency_rad_s;
+    let zeta = mode.damping_ratio;
+    let name = MOUNT_AXIS_NAMES[axis];
+    if !(w.is_finite() && w > 0.0) {
+        return Err(PlantError::Config {
+            field: format!("mount.axes[{axis}] ({name}).frequency_rad_s"),
+            message: format!("must be finite and > 0, got {w}"),
+        });
+    }
+    if !(zeta.is_finite() && (0.0..1.0).contains(&zeta)) {
+        return Err(PlantError::Config {
+            field: format!("mount.axes[{axis}] ({name}).damping_ratio"),
+            message: format!("must be in [0, 1), got {zeta}"),
+        });
+    }
+    let wd = w * (1.0 - zeta * zeta).sqrt();
+    if wd * dt >= std::f64::consts::FRAC_PI_2 {
+        return Err(PlantError::Config {
+            field: format!("mount.axes[{axis}] ({name}).frequency_rad_s"),
+            message: format!("{w} rad/s is too high for the {dt} s physics step"),
+        });
+    }
+    let r = (-zeta * w * dt).exp();
+    let c_dt = 2.0 * mass * ((wd * dt).cos() / r - 1.0);
+    let k_dt2 = mass * (1.0 / (r * r) - 1.0) - c_dt;
+    if c_dt < 0.0 || k_dt2 <= 0.0 {
+        return Err(PlantError::Config {
+            field: format!("mount.axes[{axis}] ({name}).damping_ratio"),
+            message: format!(
+                "ζ = {zeta} at ω = {w} rad/s is below the implicit integrator's own damping \
+                 (about ωΔt/2 = {:.4}); raise ζ or lower ω",
+                w * dt / 2.0
+            ),
+        });
+    }
+    Ok(MountGains {
+        stiffness: k_dt2 / (dt * dt),
+        damping: c_dt / dt,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Simulates the discrete update of the doc comment for one oscillator and measures the
+    /// decay rate and period of the free response; they must match the configured mode.
+    #[test]
+    fn discrete_gains_reproduce_the_configured_poles() {
+        let dt = 1e-3;
+        for (w, zeta) in [(24.2, 0.13), (21.1, 0.06), (27.0, 0.10), (400.0, 0.7)] {
+            let mode = MountMode {
+                frequency_rad_s: w,
+                damping_ratio: zeta,
+            };
+            let m = 500.0;
+            let g = discrete_gains(&mode, m, dt, 0).unwrap();
+            // One step of the scheme as a 2x2 map; its eigenvalues are exp(s dt).
+            let d = m + dt * g.damping + dt * dt * g.stiffness;
+            let det = m / d;
+            let tr = (2.0 * m + dt * g.damping) / d;
+            let r = det.sqrt();
+            let theta = (tr / (2.0 * r)).acos();
+            let sigma = -r.ln() / dt;
+            let wd = theta / dt;
+            let wn = (sigma * sigma + wd * wd).sqrt();
+            assert!((wn - w).abs() < 1e-9 * w, "ω {wn} vs {w}");
+            assert!(
+                (sigma / wn - zeta).abs() < 1e-9,
+                "ζ {} vs {zeta}",
+                sigma / wn
+            );
+            // The continuous values differ from these by about ωΔt/2 in damping.
+            let zeta_naive = g.damping / (2.0 * (g.stiffness * m).sqrt());
+            assert!(
+                zeta_naive < zeta,
+                "compensation must lower the physical damper"
+            );
+        }
+    }
+
+    #[test]
+    fn too_little_damping_for_the_integrator_is_an_error() {
+        let mode = MountMode {
+            frequency_rad_s: 400.0,
+            damping_ratio: 0.05,
+        };
+        let e = discrete_gains(&mode, 1.0, 1e-3, 2).unwrap_err();
+        assert!(e.to_string().contains("mount.axes[2] (z)"), "{e}");
+    }
+}
