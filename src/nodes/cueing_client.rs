@@ -1,0 +1,202 @@
+//! The motion-cueing controller behind the RSI motion channel ([`hil::runtime::MotionClient`]):
+//! the MPMCA (section 3) or the classic washout (appendix A), optionally with a CWA running
+//! beside it on the same reference so both can be plotted together (Fig. 14/15).
+//!
+//! The controller's initial state each cycle is its own previous set-point (position and
+//! velocity): the servo tracks it and the measured state arrives a transport delay late, so
+//! the plan is continued from the commanded trajectory, as on the real machine. The measured
+//! positions and the IMU are recorded. Corrections on the wire are relative to the start
+//! position of the session (RSI). Units SI; head frame H (x forward, y right, z down).
+
+use std::time::{Duration, Instant};
+
+use controller::washout::Cwa;
+use controller::{CycleInput, Mpmca, PlanSource, SolveStatus};
+use hil::reference::Reference;
+use hil::rsi::{Correction, RobMessage};
+use hil::runtime::MotionClient;
+use models::cms::{AxisVector, Cms, OutputVector, N_AXES};
+
+use crate::run_folder::CycleRecord;
+
+/// The controller that drives the plant.
+pub enum CueingController {
+    /// The model predictive motion cueing algorithm; `budget` limits each solve's wall time
+    /// (`None` in lockstep, so runs are reproducible).
+    Mpmca {
+        /// The controller.
+        mpmca: Box<Mpmca<Cms>>,
+        /// Wall-time budget of one solve.
+        budget: Option<Duration>,
+    },
+    /// The classic washout algorithm.
+    Cwa(Box<Cwa>),
+}
+
+/// Where each cycle's record goes (a CSV writer, a vector, a progress bar...).
+pub type RecordSink = Box<dyn FnMut(&CycleRecord) + Send>;
+
+/// The controller node's logic.
+pub struct CueingClient {
+    controller: CueingController,
+    shadow: Option<Cwa>,
+    cycle_s: f64,
+    start: Option<AxisVector>,
+    position: AxisVector,
+    velocity: AxisVector,
+    prediction: Vec<OutputVector>,
+    clock: InstantClock,
+    cycles: u64,
+    deadline_misses: u64,
+    sink: RecordSink,
+}
+
+/// The wall clock the controller's time budget and solve-time report use.
+struct InstantClock(Instant);
+
+impl controller::Clock for InstantClock {
+    fn now(&self) -> Duration {
+        self.0.elapsed()
+    }
+}
+
+fn status_name(s: SolveStatus) -> &'static str {
+    match s {
+        SolveStatus::Converged => "converged",
+        SolveStatus::IterationLimit => "iteration_limit",
+        SolveStatus::OutOfTime => "out_of_time",
+        SolveStatus::Infeasible => "infeasible",
+        SolveStatus::NonFinite => "non_finite",
+    }
+}
+
+impl CueingClient {
+    /// A client for cycles of `cycle_s` seconds with a prediction of `horizon` samples;
+    /// `shadow` is a CWA stepped beside on the same reference (recorded, never sent).
+    pub fn new(
+        controller: CueingController,
+        shadow: Option<Cwa>,
+        cycle_s: f64,
+        horizon: usize,
+        sink: RecordSink,
+    ) -> Self {
+        Self {
+            controller,
+            shadow,
+            cycle_s,
+            start: None,
+            position: AxisVector::zeros(),
+            velocity: AxisVector::zeros(),
+            prediction: vec![OutputVector::zeros(); horizon],
+            clock: InstantClock(Instant::now()),
+            cycles: 0,
+            deadline_misses: 0,
+            sink,
+        }
+    }
+
+    /// Cycles answered so far.
+    pub fn cycles(&self) -> u64 {
+        self.cycles
+    }
+}
+
+const REST: [f64; 6] = [0.0, 0.0, models::helicopter::GRAVITY, 0.0, 0.0, 0.0];
+
+impl MotionClient for CueingClient {
+    fn on_state(
+        &mut self,
+        message: &RobMessage,
+        reference: Option<&Reference>,
+    ) -> Option<Correction> {
+        let measured = AxisVector::from_column_slice(&message.state.position_actual);
+        let start = *self.start.get_or_insert_with(|| {
+            self.position = measured;
+            measured
+        });
+        let current = reference.map_or(REST, |r| r.current);
+        // The prediction: the sent samples, held at the last one (or at the current value)
+        // where the vehicle sent fewer than the controller's horizon.
+        let mut last = OutputVector::from_column_slice(&current);
+        for (k, p) in self.prediction.iter_mut().enumerate() {
+            if let Some(s) = reference.and_then(|r| r.prediction.get(k)) {
+                last = OutputVector::from_column_slice(s);
+            }
+            *p = last;
+        }
+        let mut record = CycleRecord::empty(self.cycles as f64 * self.cycle_s);
+        record.reference = current;
+        record.prediction_first = reference
+            .and_then(|r| r.prediction.first().copied())
+            .unwrap_or([f64::NAN; 6]);
+        if let Some(imu) = message.state.imu {
+            record.measured[..3].copy_from_slice(&imu.specific_force);
+            record.measured[3..].copy_from_slice(&imu.angular_rate);
+        }
+        record.position_measured = message.state.position_actual;
+        record.late_count = message.delay;
+        let (position, velocity, acceleration) = match &mut self.controller {
+            CueingController::Mpmca { mpmca, budget } => {
+                let input = CycleInput {
+                    position: self.position,
+                    velocity: self.velocity,
+                    reference: OutputVector::from_column_slice(&current),
+                    reference_prediction: &self.prediction,
+                };
+                match mpmca.step(&input, &self.clock, *budget) {
+                    Ok(out) => {
+                        record.expected.copy_from_slice(out.output_expected[0].as_slice());
+                        record.solver_status = match out.source {
+                            PlanSource::Solved => status_name(out.report.status),
+                            PlanSource::ShiftedPlan => "shifted_plan",
+                            PlanSource::Braking => "braking",
+                        };
+                        record.solver_time = out.report.solve_time.as_secs_f64();
+                        if out.cycle_time.as_secs_f64() > self.cycle_s {
+                            self.deadline_misses += 1;
+                        }
+                        let s = &out.setpoint;
+                        (s.position, s.velocity, s.acceleration)
+                    }
+                    // A wiring error (prediction length): hold still, answer nothing.
+                    Err(_) => return None,
+                }
+            }
+            CueingController::Cwa(cwa) => {
+                let t0 = Instant::now();
+                let step = cwa.step(&current);
+                record.solver_time = t0.elapsed().as_secs_f64();
+                record.solver_status = "cwa";
+                record.expected.copy_from_slice(step.expected.as_slice());
+                let s = step.setpoint;
+                let a = |v: &AxisVector| {
+                    let mut o = [0.0; N_AXES];
+                    o.copy_from_slice(v.as_slice());
+                    o
+                };
+                (a(&s.position), a(&s.velocity), a(&s.acceleration))
+            }
+        };
+        if let Some(shadow) = &mut self.shadow {
+            let step = shadow.step(&current);
+            record.washout_expected.copy_from_slice(step.expected.as_slice());
+        }
+        self.position = AxisVector::from_column_slice(&position);
+        self.velocity = AxisVector::from_column_slice(&velocity);
+        record.position_setpoint = position;
+        record.velocity_setpoint = velocity;
+        record.acceleration_setpoint = acceleration;
+        record.deadline_misses = self.deadline_misses;
+        (self.sink)(&record);
+        self.cycles += 1;
+        let mut relative = [0.0; N_AXES];
+        for (i, r) in relative.iter_mut().enumerate() {
+            *r = position[i] - start[i];
+        }
+        Some(Correction {
+            position: relative,
+            velocity: Some(velocity),
+            acceleration: Some(acceleration),
+        })
+    }
+}

@@ -1,0 +1,11 @@
+//! The three nodes' adapters: each wraps one part of the bench (plant, controller, vehicle)
+//! behind the `hil` runtime traits, so the same code runs in one process (`cuebench run`) or as
+//! separate processes (`cuebench plant`, `cuebench mpmca`, `cuebench vehicle`).
+
+pub mod cueing_client;
+pub mod plant_server;
+pub mod vehicle_source;
+
+pub use cueing_client::{CueingClient, CueingController};
+pub use plant_server::PlantServer;
+pub use vehicle_source::VehicleSource;

@@ -1,0 +1,132 @@
+//! The CMS emulator behind the RSI motion channel ([`hil::runtime::MotionServer`]).
+//!
+//! Corrections on the wire are relative to the start position of the session (RSI's
+//! convention); this adapter adds them to the pose the plant started in. Units: SI, axis order
+//! [rail, A1..A6, cabin].
+
+use hil::rsi::{CycleOutcome, ImuSample, PlantStatus as WireStatus, RobotState};
+use hil::runtime::{MotionServer, ServerControl};
+use models::cms::AxisVector;
+use plant::{AxisCommand, CycleReport, Plant, PlantStatus, RunSummary};
+
+/// The plant, its start pose and its newest report.
+pub struct PlantServer {
+    plant: Plant,
+    start: AxisVector,
+    last: Option<CycleReport>,
+    last_command: AxisVector,
+    /// Rows of every cycle, when asked for (`keep_reports`).
+    reports: Option<Vec<CycleReport>>,
+}
+
+/// Whether the adapter keeps every [`CycleReport`] (for the run folder) or only the newest.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReportRetention {
+    /// Only the newest report.
+    Newest,
+    /// Every report, in cycle order.
+    All,
+}
+
+impl PlantServer {
+    /// Wraps `plant`; the session's start position is the plant's current position.
+    pub fn new(plant: Plant, retention: ReportRetention) -> Self {
+        let start = plant.position();
+        Self {
+            plant,
+            start,
+            last: None,
+            last_command: start,
+            reports: match retention {
+                ReportRetention::Newest => None,
+                ReportRetention::All => Some(Vec::new()),
+            },
+        }
+    }
+
+    /// The plant (for its summary and mount report after a run).
+    pub fn plant(&self) -> &Plant {
+        &self.plant
+    }
+
+    /// The plant's run summary (extremes, minimum clearance, stop).
+    pub fn summary(&self) -> &RunSummary {
+        self.plant.summary()
+    }
+
+    /// Every cycle's report, if kept.
+    pub fn take_reports(&mut self) -> Vec<CycleReport> {
+        self.reports.take().unwrap_or_default()
+    }
+}
+
+impl MotionServer for PlantServer {
+    fn state(&mut self, _cycle: u64) -> RobotState {
+        let mut state = RobotState::default();
+        let (position, imu) = match &self.last {
+            Some(r) => (
+                r.position_measured,
+                Some(ImuSample {
+                    specific_force: [
+                        r.output_measured[0],
+                        r.output_measured[1],
+                        r.output_measured[2],
+                    ],
+                    angular_rate: [
+                        r.output_measured[3],
+                        r.output_measured[4],
+                        r.output_measured[5],
+                    ],
+                }),
+            ),
+            None => (self.plant.position(), None),
+        };
+        state.position_actual.copy_from_slice(position.as_slice());
+        state
+            .position_setpoint
+            .copy_from_slice(self.last_command.as_slice());
+        state.imu = imu.or(Some(ImuSample {
+            specific_force: [0.0, 0.0, models::helicopter::GRAVITY],
+            angular_rate: [0.0; 3],
+        }));
+        state
+    }
+
+    fn status(&self) -> WireStatus {
+        match self.plant.status() {
+            PlantStatus::Running => WireStatus::Running,
+            PlantStatus::Stopping | PlantStatus::Stopped => WireStatus::Stopping,
+        }
+    }
+
+    fn apply(&mut self, outcome: &CycleOutcome) -> ServerControl {
+        if outcome.stop.is_some() {
+            self.plant.request_stop();
+        }
+        let command = outcome.correction.map(|c| {
+            let mut position = self.start;
+            for (i, p) in position.iter_mut().enumerate() {
+                *p += c.position[i];
+            }
+            let velocity = c
+                .velocity
+                .map(|v| AxisVector::from_column_slice(&v))
+                .unwrap_or_else(AxisVector::zeros);
+            AxisCommand { position, velocity }
+        });
+        if let Some(c) = &command {
+            self.last_command = c.position;
+        }
+        let report = self.plant.cycle(command.as_ref());
+        if let Some(all) = &mut self.reports {
+            all.push(report.clone());
+        }
+        let stopped = report.status == PlantStatus::Stopped;
+        self.last = Some(report);
+        if stopped {
+            ServerControl::Finish
+        } else {
+            ServerControl::Continue
+        }
+    }
+}

@@ -1,0 +1,69 @@
+//! The vehicle simulation (helicopter + pilot + prediction module) behind the reference
+//! channel ([`hil::runtime::ReferenceSource`]). One source step is one MPMCA cycle (the
+//! prediction spacing, 12 ms by default); the vehicle steps its own 6 ms inside it.
+
+use std::time::Duration;
+
+use hil::reference::Reference;
+use hil::runtime::ReferenceSource;
+
+use crate::vehicle::{ReferenceFrame, Vehicle};
+
+/// A vehicle and the frame of the current cycle.
+pub struct VehicleSource {
+    vehicle: Vehicle,
+    frame: ReferenceFrame,
+    step: Duration,
+    cycles_left: u64,
+}
+
+impl VehicleSource {
+    /// Wraps `vehicle` for a session of `cycles` control cycles of `cycle_s` seconds; the
+    /// first frame (t = 0) is computed here.
+    pub fn new(mut vehicle: Vehicle, cycle_s: f64, cycles: u64) -> Self {
+        let frame = vehicle.next_cycle().clone();
+        Self {
+            vehicle,
+            frame,
+            step: Duration::from_secs_f64(cycle_s),
+            cycles_left: cycles,
+        }
+    }
+
+    /// The vehicle (for its applied-input log after a run).
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    /// The current frame.
+    pub fn frame(&self) -> &ReferenceFrame {
+        &self.frame
+    }
+}
+
+impl ReferenceSource for VehicleSource {
+    fn step_duration(&self) -> Duration {
+        self.step
+    }
+
+    fn time(&self) -> f64 {
+        self.frame.time
+    }
+
+    fn reference(&mut self, out: &mut Reference) {
+        out.time = self.frame.time;
+        out.dt = self.frame.prediction_dt;
+        out.current = self.frame.reference;
+        out.prediction.clear();
+        out.prediction.extend_from_slice(&self.frame.prediction);
+    }
+
+    fn advance(&mut self) -> bool {
+        if self.cycles_left == 0 {
+            return false;
+        }
+        self.cycles_left -= 1;
+        self.frame.clone_from(self.vehicle.next_cycle());
+        true
+    }
+}
