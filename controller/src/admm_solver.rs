@@ -45,22 +45,34 @@ pub struct AdmmSettings {
     pub rho_adapt_factor: f64,
     /// At most this many refactorisations per solve after the first factorisation.
     pub max_refactorisations: usize,
+    /// Constraint screening: a two-sided row enters the iteration only if its warm-start value
+    /// lies within this fraction of its half-width from a bound (≥ 1: every row).
+    pub screen_fraction: f64,
+    /// Screening margin of one-sided rows (braking rows, unit-norm, in their units).
+    pub screen_margin: f64,
+    /// At most this many times per solve, rows found violated at convergence are added and the
+    /// iteration continues (each costs a factorisation). A screened solution is optimal for the
+    /// full QP once it violates none of the left-out rows (convexity).
+    pub max_screening_rounds: usize,
 }
 
 impl Default for AdmmSettings {
     fn default() -> Self {
         Self {
-            rho: 0.1,
+            rho: 1e-3,
             rho_min: 1e-6,
             rho_max: 1e6,
             sigma: 1e-9,
             alpha: 1.6,
-            eps_abs: 1e-6,
-            eps_rel: 1e-4,
+            eps_abs: 1e-5,
+            eps_rel: 1e-3,
             max_iterations: 200,
             check_interval: 5,
             rho_adapt_factor: 5.0,
             max_refactorisations: 1,
+            screen_fraction: 1.0,
+            screen_margin: 0.2,
+            max_screening_rounds: 3,
         }
     }
 }
@@ -182,31 +194,97 @@ impl AdmmSolver {
         }
     }
 
-    /// Masks of the rows with at least one finite bound; returns false if a bound pair is
-    /// inverted (an infeasible box).
-    fn set_masks(&mut self, qp: &StageQp) -> bool {
+    /// Row weights of the rows that enter the iteration: rows with a finite bound whose
+    /// warm-start value is near a bound (screening). Returns false if a bound pair is inverted
+    /// (an infeasible box).
+    fn set_masks(&mut self, qp: &StageQp, sol: &QpSolution) -> bool {
         let n = qp.stages();
+        let (frac, margin) = (self.settings.screen_fraction, self.settings.screen_margin);
+        let near = |v: f64, lo: f64, hi: f64| -> bool {
+            let m = if lo.is_finite() && hi.is_finite() {
+                frac * 0.5 * (hi - lo)
+            } else {
+                margin
+            };
+            frac >= 1.0 || !(v - lo > m && hi - v > m)
+        };
         let mut ok = true;
         for k in 0..n {
             for i in 0..NU {
                 let (lo, hi) = (qp.u_lo[k][i], qp.u_hi[k][i]);
                 ok &= lo <= hi;
-                self.mask_u[k][i] = row_weight(lo, hi);
+                self.mask_u[k][i] = if near(sol.u[k][i], lo, hi) {
+                    row_weight(lo, hi)
+                } else {
+                    0.0
+                };
             }
         }
         self.mask_x[0] = StateVector::zeros();
         self.mask_b[0] = SVector::zeros();
         for k in 1..=n {
             let s = &qp.state[k];
+            let x = &sol.x[k];
             for i in 0..NX {
                 ok &= s.lo[i] <= s.hi[i];
-                self.mask_x[k][i] = row_weight(s.lo[i], s.hi[i]);
+                self.mask_x[k][i] = if near(x[i], s.lo[i], s.hi[i]) {
+                    row_weight(s.lo[i], s.hi[i])
+                } else {
+                    0.0
+                };
             }
             for j in 0..NB {
-                self.mask_b[k][j] = row_weight(f64::NEG_INFINITY, s.brake[j].upper);
+                let up = s.brake[j].upper;
+                self.mask_b[k][j] = if near(s.brake[j].eval(x), f64::NEG_INFINITY, up) {
+                    row_weight(f64::NEG_INFINITY, up)
+                } else {
+                    0.0
+                };
             }
         }
         ok
+    }
+
+    /// Adds the left-out rows that the current iterate violates by more than the primal
+    /// tolerance (z = Π(Cw), y = 0); returns how many.
+    fn add_violated_rows(&mut self, qp: &StageQp, sol: &mut QpSolution, prim_scale: f64) -> usize {
+        let n = qp.stages();
+        let tol = self.settings.eps_abs + self.settings.eps_rel * prim_scale;
+        let mut added = 0;
+        for k in 0..n {
+            for i in 0..NU {
+                let (lo, hi) = (qp.u_lo[k][i], qp.u_hi[k][i]);
+                let v = sol.u[k][i];
+                if self.mask_u[k][i] == 0.0 && (v > hi + tol || v < lo - tol) {
+                    self.mask_u[k][i] = row_weight(lo, hi);
+                    self.z_u[k][i] = v.clamp(lo, hi);
+                    sol.dual_u[k][i] = 0.0;
+                    added += 1;
+                }
+            }
+        }
+        for k in 1..=n {
+            let s = &qp.state[k];
+            for i in 0..NX {
+                let v = sol.x[k][i];
+                if self.mask_x[k][i] == 0.0 && (v > s.hi[i] + tol || v < s.lo[i] - tol) {
+                    self.mask_x[k][i] = row_weight(s.lo[i], s.hi[i]);
+                    self.z_x[k][i] = v.clamp(s.lo[i], s.hi[i]);
+                    sol.dual_x[k][i] = 0.0;
+                    added += 1;
+                }
+            }
+            for j in 0..NB {
+                let v = s.brake[j].eval(&sol.x[k]);
+                if self.mask_b[k][j] == 0.0 && v > s.brake[j].upper + tol {
+                    self.mask_b[k][j] = row_weight(f64::NEG_INFINITY, s.brake[j].upper);
+                    self.z_b[k][j] = s.brake[j].upper;
+                    sol.dual_brake[k][j] = 0.0;
+                    added += 1;
+                }
+            }
+        }
+        added
     }
 
     /// z = Π(Cw) for a warm start; zero duals on unused rows.
@@ -275,9 +353,15 @@ impl AdmmSolver {
             let (x, u) = (&sol.x[k], &sol.u[k]);
             let grad_u = c.s.tr_mul(x) + c.r * u + c.rv;
             let cty = sol.dual_u[k];
-            let ru = grad_u + cty + qp.dynamics[k].bt_mul(&nu);
+            let btnu = qp.dynamics[k].bt_mul(&nu);
+            let ru = grad_u + cty + btnu;
             dual = dual.max(ru.amax());
-            dual_scale = dual_scale.max(grad_u.amax()).max(cty.amax());
+            // Scale: every term of the residual (OSQP: max(‖Px‖, ‖A'y‖, ‖q‖)), including the
+            // state-constraint multipliers carried by ν.
+            dual_scale = dual_scale
+                .max(grad_u.amax())
+                .max(cty.amax())
+                .max(btnu.amax());
             if k > 0 {
                 nu = c.q * x + c.s * u + c.qv + self.ct_x(qp, sol, k) + qp.dynamics[k].at_mul(&nu);
             }
@@ -355,12 +439,13 @@ impl QpSolver for AdmmSolver {
         if !Self::data_finite(qp) {
             return finish(report, SolveStatus::NonFinite);
         }
-        if !self.set_masks(qp) {
-            return finish(report, SolveStatus::Infeasible);
-        }
         if !sol.is_finite() {
             *sol = QpSolution::zeros(n);
         }
+        if !self.set_masks(qp, sol) {
+            return finish(report, SolveStatus::Infeasible);
+        }
+        let mut screening_rounds = 0;
         sol.x[0] = qp.x0;
         self.init_z(qp, sol);
         self.set_shift();
@@ -459,10 +544,30 @@ impl QpSolver for AdmmSolver {
                 if !(prim.is_finite() && dual.is_finite()) {
                     return finish(report, SolveStatus::NonFinite);
                 }
-                let prim_ok = prim <= st.eps_abs + st.eps_rel * prim_scale;
+                // Rows are in SI units of order one (m, rad, per s, per s², unit-norm braking
+                // rows): the primal tolerance is per row, eps_abs + eps_rel, not scaled by the
+                // largest row value (the rail position would loosen every other row).
+                let prim_ok = prim <= st.eps_abs + st.eps_rel * prim_scale.min(1.0);
                 let dual_ok = dual <= st.eps_abs + st.eps_rel * dual_scale;
                 if prim_ok && dual_ok {
-                    return finish(report, SolveStatus::Converged);
+                    if self.add_violated_rows(qp, sol, prim_scale) == 0 {
+                        return finish(report, SolveStatus::Converged);
+                    }
+                    screening_rounds += 1;
+                    if screening_rounds > st.max_screening_rounds || over_budget(clock.now()) {
+                        let status = if over_budget(clock.now()) {
+                            SolveStatus::OutOfTime
+                        } else {
+                            SolveStatus::IterationLimit
+                        };
+                        return finish(report, status);
+                    }
+                    self.set_shift();
+                    if self.riccati.factor(qp, &self.shift).is_err() {
+                        return finish(report, SolveStatus::NonFinite);
+                    }
+                    report.factorisations += 1;
+                    continue;
                 }
                 // Residual balancing (OSQP's rule).
                 let pr = prim / prim_scale.max(1e-30);

@@ -44,7 +44,7 @@ impl Default for MpcConfig {
             ],
             limits: AxisLimits::default(),
             braking: BrakingSettings::default(),
-            terminal_constraint: TerminalConstraint::Rest,
+            terminal_constraint: TerminalConstraint::Free,
             oscillation_model: OscillationModelConfig::default(),
             fallback: FallbackSettings::default(),
         }
@@ -154,9 +154,10 @@ impl Default for BrakingSettings {
 pub enum TerminalConstraint {
     /// Every axis at rest at the end of the horizon (q̇_N = 0). Rest is invariant (stay there),
     /// so the shifted plan plus one stage at rest is feasible again: the QPs stay feasible from
-    /// cycle to cycle (recursive feasibility) while the plant follows the plan. Default.
+    /// cycle to cycle (recursive feasibility) while the plant follows the plan. Costly for
+    /// short horizons (the plan must stop within Tp).
     Rest,
-    /// Only the stage bounds apply to x_N.
+    /// Only the stage bounds apply to x_N (the paper: terminal cost WxN only). Default.
     Free,
 }
 

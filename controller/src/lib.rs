@@ -6,6 +6,7 @@
 pub mod admm_solver;
 pub mod clarabel_solver;
 pub mod clock;
+pub mod cms_output_model;
 pub mod config;
 pub mod dims;
 pub mod grid;

@@ -212,7 +212,11 @@ impl QpBuilder {
             }
             let a = self.brake_accel[i];
             for c in 0..BRAKE_CHORDS {
-                let s0 = if c == 0 { 0.0 } else { self.chord_speeds[c - 1][i] };
+                let s0 = if c == 0 {
+                    0.0
+                } else {
+                    self.chord_speeds[c - 1][i]
+                };
                 let s1 = self.chord_speeds[c][i];
                 let base = 2 * BRAKE_CHORDS * i;
                 rows[base + c] = chord(i, a, s0, s1, self.x_hi[i], 1.0);

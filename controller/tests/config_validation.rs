@@ -38,12 +38,16 @@ fn bad_fields_are_named() {
         .field
         .starts_with("limits.position_min[0]"));
 
-    let mut c = MpcConfig::default();
-    c.grid = GridConfig::Geometric { stages: 1 };
+    let c = MpcConfig {
+        grid: GridConfig::Geometric { stages: 1 },
+        ..MpcConfig::default()
+    };
     assert_eq!(c.validate().unwrap_err().field, "grid.geometric.stages");
 
-    let mut c = MpcConfig::default();
-    c.cycle_time = f64::NAN;
+    let c = MpcConfig {
+        cycle_time: f64::NAN,
+        ..MpcConfig::default()
+    };
     assert_eq!(c.validate().unwrap_err().field, "cycle_time");
 }
 

@@ -6,6 +6,7 @@
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
+use controller::config::TerminalConstraint;
 use controller::dims::{AxisVector, OutputVector, N_AXES};
 use controller::qp::QpSolution;
 use controller::{
@@ -34,6 +35,21 @@ pub struct Args {
     /// Reference amplitude scale (1: moderate cues, a few m/s² and tenths of rad/s).
     #[arg(long, default_value_t = 1.0)]
     pub amplitude: f64,
+    /// Terminal constraint: `free` (the default, as in the paper) or `rest` (q̇_N = 0).
+    #[arg(long, default_value = "free")]
+    pub terminal: String,
+    /// ADMM iteration limit per cycle.
+    #[arg(long, default_value_t = AdmmSettings::default().max_iterations)]
+    pub max_iterations: usize,
+    /// ADMM initial penalty ρ.
+    #[arg(long, default_value_t = AdmmSettings::default().rho)]
+    pub rho: f64,
+    /// ADMM relative tolerance.
+    #[arg(long, default_value_t = AdmmSettings::default().eps_rel)]
+    pub eps_rel: f64,
+    /// ADMM constraint screening fraction (≥ 1: no screening).
+    #[arg(long, default_value_t = AdmmSettings::default().screen_fraction)]
+    pub screen_fraction: f64,
 }
 
 /// Wall clock for the controller's time budget (the controller never reads a clock itself).
@@ -104,8 +120,14 @@ struct Summary {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    let terminal_constraint = match args.terminal.as_str() {
+        "rest" => TerminalConstraint::Rest,
+        "free" => TerminalConstraint::Free,
+        other => anyhow::bail!("--terminal: expected `rest` or `free`, got `{other}`"),
+    };
     let config = MpcConfig {
         horizon_steps: args.n,
+        terminal_constraint,
         ..MpcConfig::default()
     };
     config.validate()?;
@@ -113,7 +135,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let model = StandInModel::new(neutral);
     let n = args.n;
     let dt = config.cycle_time;
-    let solver = AdmmSolver::new(AdmmSettings::default(), n);
+    let settings = AdmmSettings {
+        max_iterations: args.max_iterations,
+        rho: args.rho,
+        eps_rel: args.eps_rel,
+        screen_fraction: args.screen_fraction,
+        ..AdmmSettings::default()
+    };
+    let solver = AdmmSolver::new(settings, n);
     let mut mpmca = Mpmca::new(config, model, Box::new(solver), neutral)?;
     let clock = WallClock(Instant::now());
     let budget = Some(Duration::from_secs_f64(args.budget_ms * 1e-3));
