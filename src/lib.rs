@@ -2,7 +2,9 @@
 //! benchmarks share (scenarios, the vehicle simulation, metrics, run folders).
 
 pub mod metrics;
+pub mod nodes;
 pub mod plot;
 pub mod run_folder;
 pub mod scenario;
+pub mod session;
 pub mod vehicle;

@@ -7,8 +7,8 @@
 //! `models::identification::identify_axis`, on in-memory signals.
 
 use super::identify_csv::{read_recording, AxisRecord, AxisRequest, Recording};
-use crate::plot::{bode, BodeCurve};
 use anyhow::{bail, Context};
+use cuebench::plot::{bode, BodeCurve};
 use models::identification::{
     detect_period, identify_axis, BlaLine, FitSettings, FitStart, IdentificationInput,
     IdentifiedOm, LineSelection, LmStatus, OmCoefficients, RecordLayout,

@@ -6,7 +6,7 @@ pub mod analyze_pilot;
 pub mod bench_mpc;
 pub mod bench_plant;
 pub mod bench_rsi;
+pub mod bench_vehicle;
 pub mod identify;
 mod identify_csv;
-pub mod bench_vehicle;
 pub mod run;

@@ -1,8 +1,154 @@
-//! `cuebench run` (not built yet).
+//! `cuebench run`: the main job. Vehicle, controller and emulated plant in closed loop (three
+//! nodes on loopback UDP, lockstep by default), written into a new run folder:
+//! `recording.csv` (one row per 12 ms cycle), `summary.json` (eq. (27) J_y, eq. (28) e,
+//! eq. (29) D, RMS(f^e − f^m), solver-time percentiles, plant and protocol figures),
+//! `scenario.toml` (the merged scenario) and PNG plots like Fig. 14/15.
 
+use std::path::PathBuf;
+
+use anyhow::Context;
+use cuebench::run_folder::{utc_timestamp, write_run_plots, RunFolder, RunInfo, Summary};
+use cuebench::scenario::{resolve, ClockMode};
+use cuebench::session::{run_session, SessionResult};
+use indicatif::{ProgressBar, ProgressStyle};
+
+/// Options of `cuebench run`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// A registered scenario name or a TOML file overriding the embedded default.
+    #[arg(long, default_value = "default")]
+    pub scenario: String,
+    /// Parent folder of the new run folder.
+    #[arg(long, default_value = "runs")]
+    pub out: PathBuf,
+    /// Pace the plant on the wall clock (12 ms cycles, deadlines enforced) instead of lockstep.
+    #[arg(long)]
+    pub realtime: bool,
+    /// Session length in seconds (overrides the scenario's `duration`).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Print the summary as JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
 
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`run` is not built yet")
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let mut scenario = resolve(&args.scenario)?;
+    if let Some(d) = args.duration {
+        if !(d.is_finite() && d > 0.0 && d <= 24.0 * 3600.0) {
+            anyhow::bail!("--duration must be a number of seconds in (0, 86400], got {d}");
+        }
+        scenario.duration = d;
+    }
+    if args.realtime {
+        scenario.clock.mode = ClockMode::Realtime;
+    }
+    let folder = RunFolder::create(
+        &args.out,
+        &scenario.name,
+        &utc_timestamp(std::time::SystemTime::now()),
+    )?;
+    folder.write_scenario(&scenario.merged_toml())?;
+    let cycles = (scenario.duration / scenario.prediction.dt).round() as u64;
+    let bar = if args.quiet {
+        ProgressBar::hidden()
+    } else {
+        let b = ProgressBar::new(cycles);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{prefix} [{bar:40}] {pos}/{len} cycles  {elapsed_precise} elapsed, eta {eta}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        b.set_prefix(format!(
+            "{} ({})",
+            scenario.name,
+            scenario.controller_label()
+        ));
+        b
+    };
+    let progress_bar = bar.clone();
+    let result = run_session(
+        &scenario,
+        Some(Box::new(move |n| {
+            if n % 25 == 0 {
+                progress_bar.set_position(n);
+            }
+        })),
+    )
+    .with_context(|| format!("session `{}`", scenario.name))?;
+    bar.finish_and_clear();
+    let summary = write_outputs(&folder, &scenario, &result)?;
+    if args.json {
+        println!("{summary}");
+    } else {
+        let info = run_info(&scenario, &result);
+        println!("{}", Summary::from_records(&result.records, &info).table());
+        let p = &result.plant_summary;
+        println!(
+            "plant: min clearance {:.3} m, stop {}, late replies {}",
+            p.clearance_min_m,
+            p.stop
+                .as_ref()
+                .map_or("none".to_string(), |s| format!("{s:?}")),
+            result.plant_node.server.late
+        );
+        println!("run folder: {}", folder.path().display());
+    }
+    Ok(())
+}
+
+fn run_info(scenario: &cuebench::scenario::Scenario, result: &SessionResult) -> RunInfo {
+    RunInfo {
+        scenario: scenario.name.clone(),
+        controller: scenario.controller_label().to_string(),
+        prediction: scenario.prediction_label(),
+        cycle_dt: scenario.prediction.dt,
+        wall_time: result.wall_time_s,
+        hover_score_start: 5.0,
+    }
+}
+
+/// Writes recording, summary and plots; returns the summary JSON.
+pub fn write_outputs(
+    folder: &RunFolder,
+    scenario: &cuebench::scenario::Scenario,
+    result: &SessionResult,
+) -> anyhow::Result<String> {
+    let mut writer = folder.recording()?;
+    for r in &result.records {
+        writer
+            .write(r)
+            .with_context(|| format!("writing {}", folder.file("recording.csv").display()))?;
+    }
+    writer.finish()?;
+    let summary = Summary::from_records(&result.records, &run_info(scenario, result));
+    let mut json: serde_json::Value = serde_json::from_str(&summary.to_json())?;
+    let p = &result.plant_summary;
+    let node = &result.plant_node;
+    json["plant"] = serde_json::json!({
+        "clearance_min_m": p.clearance_min_m,
+        "velocity_usage_max": p.velocity_usage_max,
+        "acceleration_usage_max": p.acceleration_usage_max,
+        "position_excess_max": p.position_excess_max,
+        "stop": p.stop.as_ref().map(|s| format!("{s:?}")),
+    });
+    json["protocol"] = serde_json::json!({
+        "cycles": node.cycles,
+        "replies_fresh": node.server.fresh,
+        "replies_late": node.server.late,
+        "datagrams_foreign": node.server.foreign,
+        "cycle_jitter": format!("{:?}", node.jitter),
+        "overruns": node.overruns,
+        "measurement_lag_cycles": result.measurement_lag_cycles,
+    });
+    let text = serde_json::to_string_pretty(&json)?;
+    std::fs::write(folder.file("summary.json"), &text)
+        .with_context(|| format!("writing {}", folder.file("summary.json").display()))?;
+    write_run_plots(folder.path(), &result.records)?;
+    Ok(text)
 }

@@ -145,7 +145,9 @@ impl MotionClient for CueingClient {
                 };
                 match mpmca.step(&input, &self.clock, *budget) {
                     Ok(out) => {
-                        record.expected.copy_from_slice(out.output_expected[0].as_slice());
+                        record
+                            .expected
+                            .copy_from_slice(out.output_expected[0].as_slice());
                         record.solver_status = match out.source {
                             PlanSource::Solved => status_name(out.report.status),
                             PlanSource::ShiftedPlan => "shifted_plan",
@@ -179,7 +181,9 @@ impl MotionClient for CueingClient {
         };
         if let Some(shadow) = &mut self.shadow {
             let step = shadow.step(&current);
-            record.washout_expected.copy_from_slice(step.expected.as_slice());
+            record
+                .washout_expected
+                .copy_from_slice(step.expected.as_slice());
         }
         self.position = AxisVector::from_column_slice(&position);
         self.velocity = AxisVector::from_column_slice(&velocity);

@@ -15,6 +15,7 @@ pub struct VehicleSource {
     frame: ReferenceFrame,
     step: Duration,
     cycles_left: u64,
+    velocity_log: Vec<[f64; 3]>,
 }
 
 impl VehicleSource {
@@ -22,17 +23,26 @@ impl VehicleSource {
     /// first frame (t = 0) is computed here.
     pub fn new(mut vehicle: Vehicle, cycle_s: f64, cycles: u64) -> Self {
         let frame = vehicle.next_cycle().clone();
+        let mut velocity_log = Vec::with_capacity(cycles as usize + 1);
+        velocity_log.push(frame.helicopter_velocity);
         Self {
             vehicle,
             frame,
             step: Duration::from_secs_f64(cycle_s),
             cycles_left: cycles,
+            velocity_log,
         }
     }
 
     /// The vehicle (for its applied-input log after a run).
     pub fn vehicle(&self) -> &Vehicle {
         &self.vehicle
+    }
+
+    /// Helicopter body velocity [u, v, w] (m/s) of every cycle so far (index = cycle), NaN
+    /// without a helicopter: for the hover score, eq. (29).
+    pub fn velocity_log(&self) -> &[[f64; 3]] {
+        &self.velocity_log
     }
 
     /// The current frame.
@@ -64,6 +74,7 @@ impl ReferenceSource for VehicleSource {
         }
         self.cycles_left -= 1;
         self.frame.clone_from(self.vehicle.next_cycle());
+        self.velocity_log.push(self.frame.helicopter_velocity);
         true
     }
 }

@@ -1,0 +1,278 @@
+//! One closed-loop session in one process: the vehicle, the controller and the emulated plant as
+//! three nodes on loopback UDP, through the same protocol code the separate processes use
+//! (`cuebench plant`, `cuebench mpmca`, `cuebench vehicle`). Shared by `cuebench run`, the
+//! experiments and the end-to-end tests.
+
+use std::net::SocketAddr;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use controller::washout::Cwa;
+use controller::{AdmmSettings, AdmmSolver, MpcConfig, Mpmca};
+use hil::rsi::{ClientSettings, ServerSettings};
+use hil::runtime::{
+    MpmcaNode, MpmcaNodeSettings, Pacing, PlantNode, PlantNodeSettings, PlantReport, ReferenceLink,
+    ReferenceMode, VehicleNode, VehicleNodeSettings,
+};
+use models::cms::{AxisVector, Cms, N_AXES};
+use plant::{CycleReport, Plant, PlantConfig, RunSummary};
+
+use crate::nodes::plant_server::ReportRetention;
+use crate::nodes::{CueingClient, CueingController, PlantServer, VehicleSource};
+use crate::run_folder::CycleRecord;
+use crate::scenario::{ClockMode, ControllerKind, Scenario};
+use crate::vehicle::Vehicle;
+
+/// The controller, plant and vehicle configurations of a scenario, validated.
+pub struct SessionParts {
+    /// The kinematic model (fixture).
+    pub cms: Cms,
+    /// Plant configuration (`[plant]`).
+    pub plant: PlantConfig,
+    /// MPMCA configuration (`[controller.mpmca]`).
+    pub mpc: MpcConfig,
+}
+
+impl SessionParts {
+    /// Reads and checks every section of `scenario` the session needs.
+    pub fn from_scenario(scenario: &Scenario) -> anyhow::Result<Self> {
+        let plant: PlantConfig = scenario.section("plant")?;
+        let mpc: MpcConfig = scenario.section("controller.mpmca")?;
+        mpc.validate()
+            .map_err(|e| anyhow::anyhow!("{}: [controller.mpmca] {e}", scenario.name))?;
+        let cycle = plant.step_s * plant.cycle_steps as f64;
+        if (cycle - mpc.cycle_time).abs() > 1e-9 {
+            anyhow::bail!(
+                "scenario {}: plant cycle (plant.step_s × plant.cycle_steps = {cycle} s) differs \
+                 from controller.mpmca.cycle_time = {} s",
+                scenario.name,
+                mpc.cycle_time
+            );
+        }
+        if (scenario.prediction.dt - mpc.cycle_time).abs() > 1e-9 {
+            anyhow::bail!(
+                "scenario {}: prediction.dt = {} s differs from controller.mpmca.cycle_time = {} s",
+                scenario.name,
+                scenario.prediction.dt,
+                mpc.cycle_time
+            );
+        }
+        Ok(Self {
+            cms: Cms::default_fixture(),
+            plant,
+            mpc,
+        })
+    }
+}
+
+/// What a session produced.
+pub struct SessionResult {
+    /// One record per control cycle, `measured` and `position_measured` aligned to the cycle
+    /// whose command produced them (see [`align_measurements`]), vehicle velocity filled in.
+    pub records: Vec<CycleRecord>,
+    /// The plant's report of every cycle.
+    pub plant_reports: Vec<CycleReport>,
+    /// The plant's extremes, minimum clearance and stop.
+    pub plant_summary: RunSummary,
+    /// Protocol counters and jitter of the plant node.
+    pub plant_node: PlantReport,
+    /// Wall time of the closed loop, s.
+    pub wall_time_s: f64,
+    /// Cycles by which `measured` was shifted.
+    pub measurement_lag_cycles: usize,
+}
+
+/// Progress callback: called with the number of cycles done.
+pub type Progress = Box<dyn Fn(u64) + Send>;
+
+/// The measured signals of cycle k arrive with the state message of cycle k + lag: the command
+/// of cycle k takes effect one transport delay later and its IMU sample is sent with the next
+/// state. Shifts `measured` and `position_measured` back by `lag` cycles (the last `lag` rows
+/// get NaN), so row k compares y^e and y^m of the same motion.
+pub fn align_measurements(records: &mut [CycleRecord], lag: usize) {
+    let n = records.len();
+    for k in 0..n {
+        if k + lag < n {
+            records[k].measured = records[k + lag].measured;
+            records[k].position_measured = records[k + lag].position_measured;
+        } else {
+            records[k].measured = [f64::NAN; 6];
+            records[k].position_measured = [f64::NAN; 8];
+        }
+    }
+}
+
+/// The controller node's logic for a scenario (MPMCA with a CWA beside it, or the CWA alone).
+pub fn build_controller(
+    scenario: &Scenario,
+    parts: &SessionParts,
+    start: AxisVector,
+    sink: crate::nodes::cueing_client::RecordSink,
+) -> anyhow::Result<CueingClient> {
+    let dt = parts.mpc.cycle_time;
+    let cwa = || {
+        Cwa::new(parts.cms.clone(), &scenario.controller.cwa, dt)
+            .map_err(|e| anyhow::anyhow!("{}: [controller.cwa] {e}", scenario.name))
+    };
+    let realtime = scenario.clock.mode == ClockMode::Realtime;
+    let (controller, shadow) = match scenario.controller.kind {
+        ControllerKind::Mpmca => {
+            let stages = parts.mpc.horizon_steps;
+            let solver = AdmmSolver::new(AdmmSettings::default(), stages);
+            let mpmca = Mpmca::new(
+                parts.mpc.clone(),
+                parts.cms.clone(),
+                Box::new(solver),
+                start,
+            )
+            .map_err(|e| anyhow::anyhow!("{}: [controller.mpmca] {e}", scenario.name))?;
+            let budget = realtime.then(|| Duration::from_secs_f64(dt * 0.8));
+            (
+                CueingController::Mpmca {
+                    mpmca: Box::new(mpmca),
+                    budget,
+                },
+                Some(cwa()?),
+            )
+        }
+        ControllerKind::Cwa => (CueingController::Cwa(Box::new(cwa()?)), None),
+    };
+    Ok(CueingClient::new(
+        controller,
+        shadow,
+        dt,
+        scenario.prediction.horizon_steps,
+        sink,
+    ))
+}
+
+/// Runs `scenario` closed loop: three nodes on 127.0.0.1 in threads of this process.
+pub fn run_session(
+    scenario: &Scenario,
+    progress: Option<Progress>,
+) -> anyhow::Result<SessionResult> {
+    let parts = SessionParts::from_scenario(scenario)?;
+    let dt = parts.mpc.cycle_time;
+    let cycles = (scenario.duration / dt).round() as u64;
+    let realtime = scenario.clock.mode == ClockMode::Realtime;
+
+    let plant = Plant::new(&parts.cms, parts.plant.clone())
+        .map_err(|e| anyhow::anyhow!("{}: [plant] {e}", scenario.name))?;
+    let start = plant.position();
+    let mut server = PlantServer::new(plant, ReportRetention::All);
+    let vehicle = Vehicle::from_scenario(scenario)
+        .map_err(|e| anyhow::anyhow!("{}: [vehicle] {e}", scenario.name))?;
+    let mut source = VehicleSource::new(vehicle, dt, cycles + 1);
+
+    let records: Arc<Mutex<Vec<CycleRecord>>> =
+        Arc::new(Mutex::new(Vec::with_capacity(cycles as usize + 1)));
+    let sink_records = Arc::clone(&records);
+    let sink: crate::nodes::cueing_client::RecordSink = Box::new(move |r: &CycleRecord| {
+        if let Ok(mut v) = sink_records.lock() {
+            v.push(*r);
+            if let Some(p) = &progress {
+                p(v.len() as u64);
+            }
+        }
+    });
+    let mut client = build_controller(scenario, &parts, start, sink)?;
+
+    let loopback = SocketAddr::from(([127, 0, 0, 1], 0));
+    let cycle = Duration::from_secs_f64(dt);
+    let plant_node = PlantNode::bind(PlantNodeSettings {
+        listen: loopback,
+        server: ServerSettings {
+            cycle,
+            reply_deadline: cycle,
+            ..ServerSettings::default()
+        },
+        pacing: if realtime {
+            Pacing::RealTime
+        } else {
+            Pacing::Lockstep {
+                reply_timeout: Duration::from_secs(5),
+            }
+        },
+        max_cycles: cycles,
+        ..PlantNodeSettings::default()
+    })
+    .context("binding the plant node")?;
+    let plant_addr = plant_node.local_addr()?;
+    let mode = if realtime {
+        ReferenceMode::Push
+    } else {
+        ReferenceMode::Pull
+    };
+    let mpmca_node = MpmcaNode::bind(MpmcaNodeSettings {
+        bind: loopback,
+        client: ClientSettings {
+            peer: Some(plant_addr),
+            ..ClientSettings::default()
+        },
+        reference: Some(ReferenceLink {
+            mode,
+            ..ReferenceLink::default()
+        }),
+    })
+    .context("binding the MPMCA node")?;
+    let reference_addr = mpmca_node
+        .reference_addr()?
+        .context("the MPMCA node has no reference socket")?;
+    let vehicle_node = VehicleNode::bind(VehicleNodeSettings {
+        mode,
+        max_steps: cycles + 1,
+        ..VehicleNodeSettings::to(reference_addr)
+    })
+    .context("binding the vehicle node")?;
+
+    let t0 = Instant::now();
+    let (plant_out, vehicle_out, mpmca_out) = std::thread::scope(|s| {
+        let p = s.spawn(|| {
+            let report = plant_node.run(&mut server);
+            (report, server)
+        });
+        let v = s.spawn(|| {
+            let report = vehicle_node.run(&mut source);
+            (report, source)
+        });
+        let m = mpmca_node.run(&mut client);
+        (p.join(), v.join(), m)
+    });
+    let wall_time_s = t0.elapsed().as_secs_f64();
+    let (plant_report, mut server) =
+        plant_out.map_err(|_| anyhow::anyhow!("the plant node panicked"))?;
+    let plant_report = plant_report.context("plant node")?;
+    let (vehicle_report, source) =
+        vehicle_out.map_err(|_| anyhow::anyhow!("the vehicle node panicked"))?;
+    vehicle_report.context("vehicle node")?;
+    mpmca_out.context("MPMCA node")?;
+    drop(client);
+
+    let mut records = Arc::try_unwrap(records)
+        .map_err(|_| anyhow::anyhow!("records still shared"))?
+        .into_inner()
+        .map_err(|_| anyhow::anyhow!("records poisoned"))?;
+    let lag = (parts.plant.transport_delay_s / dt).round() as usize + 1;
+    align_measurements(&mut records, lag);
+    let velocities = source.velocity_log();
+    for (k, r) in records.iter_mut().enumerate() {
+        if let Some(v) = velocities.get(k) {
+            r.vehicle_velocity = *v;
+        }
+    }
+    let plant_summary = server.summary().clone();
+    Ok(SessionResult {
+        records,
+        plant_reports: server.take_reports(),
+        plant_summary,
+        plant_node: plant_report,
+        wall_time_s,
+        measurement_lag_cycles: lag,
+    })
+}
+
+/// The neutral pose x̂ of the MPC configuration, as an axis vector.
+pub fn neutral_position(mpc: &MpcConfig) -> AxisVector {
+    AxisVector::from_column_slice(&mpc.neutral[..N_AXES])
+}
