@@ -18,6 +18,12 @@ struct Cli {
 enum Command {
     /// The main job: vehicle, MPMCA and emulated plant in closed loop; writes a run folder.
     Run(cli::run::Args),
+    /// The CMS emulator as its own process (RSI motion channel server).
+    Plant(cli::node_plant::Args),
+    /// The motion-cueing controller as its own process (RSI client, reference receiver).
+    Mpmca(cli::node_mpmca::Args),
+    /// The vehicle simulation as its own process (reference channel sender).
+    Vehicle(cli::node_vehicle::Args),
     /// Inspect the models (pilot loops, oscillation model, CMS kinematics).
     #[command(subcommand)]
     Analyze(Analyze),
@@ -55,6 +61,9 @@ fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(a) => cli::run::run(a),
+        Command::Plant(a) => cli::node_plant::run(a),
+        Command::Mpmca(a) => cli::node_mpmca::run(a),
+        Command::Vehicle(a) => cli::node_vehicle::run(a),
         Command::Analyze(Analyze::Pilot(a)) => cli::analyze_pilot::run(a),
         Command::Analyze(Analyze::Om(a)) => cli::analyze_om::run(a),
         Command::Analyze(Analyze::Cms(a)) => cli::analyze_cms::run(a),

@@ -154,16 +154,12 @@ pub fn run_session(
 ) -> anyhow::Result<SessionResult> {
     let parts = SessionParts::from_scenario(scenario)?;
     let dt = parts.mpc.cycle_time;
-    let cycles = (scenario.duration / dt).round() as u64;
+    let cycles = session_cycles(scenario, dt);
     let realtime = scenario.clock.mode == ClockMode::Realtime;
 
-    let plant = Plant::new(&parts.cms, parts.plant.clone())
-        .map_err(|e| anyhow::anyhow!("{}: [plant] {e}", scenario.name))?;
-    let start = plant.position();
-    let mut server = PlantServer::new(plant, ReportRetention::All);
-    let vehicle = Vehicle::from_scenario(scenario)
-        .map_err(|e| anyhow::anyhow!("{}: [vehicle] {e}", scenario.name))?;
-    let mut source = VehicleSource::new(vehicle, dt, cycles + 1);
+    let mut server = build_plant_server(scenario, &parts, ReportRetention::All)?;
+    let start = server.plant().position();
+    let mut source = build_vehicle_source(scenario, dt, cycles)?;
 
     let records: Arc<Mutex<Vec<CycleRecord>>> =
         Arc::new(Mutex::new(Vec::with_capacity(cycles as usize + 1)));
@@ -179,52 +175,18 @@ pub fn run_session(
     let mut client = build_controller(scenario, &parts, start, sink)?;
 
     let loopback = SocketAddr::from(([127, 0, 0, 1], 0));
-    let cycle = Duration::from_secs_f64(dt);
-    let plant_node = PlantNode::bind(PlantNodeSettings {
-        listen: loopback,
-        server: ServerSettings {
-            cycle,
-            reply_deadline: cycle,
-            ..ServerSettings::default()
-        },
-        pacing: if realtime {
-            Pacing::RealTime
-        } else {
-            Pacing::Lockstep {
-                reply_timeout: Duration::from_secs(5),
-            }
-        },
-        max_cycles: cycles,
-        ..PlantNodeSettings::default()
-    })
-    .context("binding the plant node")?;
+    let plant_node = PlantNode::bind(plant_node_settings(loopback, dt, cycles, realtime))
+        .context("binding the plant node")?;
     let plant_addr = plant_node.local_addr()?;
-    let mode = if realtime {
-        ReferenceMode::Push
-    } else {
-        ReferenceMode::Pull
-    };
-    let mpmca_node = MpmcaNode::bind(MpmcaNodeSettings {
-        bind: loopback,
-        client: ClientSettings {
-            peer: Some(plant_addr),
-            ..ClientSettings::default()
-        },
-        reference: Some(ReferenceLink {
-            mode,
-            ..ReferenceLink::default()
-        }),
-    })
+    let mpmca_node = MpmcaNode::bind(mpmca_node_settings(
+        loopback, plant_addr, loopback, realtime,
+    ))
     .context("binding the MPMCA node")?;
     let reference_addr = mpmca_node
         .reference_addr()?
         .context("the MPMCA node has no reference socket")?;
-    let vehicle_node = VehicleNode::bind(VehicleNodeSettings {
-        mode,
-        max_steps: cycles + 1,
-        ..VehicleNodeSettings::to(reference_addr)
-    })
-    .context("binding the vehicle node")?;
+    let vehicle_node = VehicleNode::bind(vehicle_node_settings(reference_addr, cycles, realtime))
+        .context("binding the vehicle node")?;
 
     let t0 = Instant::now();
     let (plant_out, vehicle_out, mpmca_out) = std::thread::scope(|s| {
@@ -270,6 +232,104 @@ pub fn run_session(
         wall_time_s,
         measurement_lag_cycles: lag,
     })
+}
+
+/// Cycles of a session of `scenario`.
+pub fn session_cycles(scenario: &Scenario, dt: f64) -> u64 {
+    (scenario.duration / dt).round() as u64
+}
+
+/// The emulated plant of a scenario behind the motion channel.
+pub fn build_plant_server(
+    scenario: &Scenario,
+    parts: &SessionParts,
+    retention: ReportRetention,
+) -> anyhow::Result<PlantServer> {
+    let plant = Plant::new(&parts.cms, parts.plant.clone())
+        .map_err(|e| anyhow::anyhow!("{}: [plant] {e}", scenario.name))?;
+    Ok(PlantServer::new(plant, retention))
+}
+
+/// The vehicle of a scenario behind the reference channel, for `cycles` cycles of `dt`.
+pub fn build_vehicle_source(
+    scenario: &Scenario,
+    dt: f64,
+    cycles: u64,
+) -> anyhow::Result<VehicleSource> {
+    let vehicle = Vehicle::from_scenario(scenario)
+        .map_err(|e| anyhow::anyhow!("{}: [vehicle] {e}", scenario.name))?;
+    Ok(VehicleSource::new(vehicle, dt, cycles + 1))
+}
+
+/// Plant node settings: cycles of `dt` s, lockstep (5 s guard against a dead peer) or real
+/// time (reply deadline = one cycle).
+pub fn plant_node_settings(
+    listen: SocketAddr,
+    dt: f64,
+    cycles: u64,
+    realtime: bool,
+) -> PlantNodeSettings {
+    let cycle = Duration::from_secs_f64(dt);
+    PlantNodeSettings {
+        listen,
+        server: ServerSettings {
+            cycle,
+            reply_deadline: cycle,
+            ..ServerSettings::default()
+        },
+        pacing: if realtime {
+            Pacing::RealTime
+        } else {
+            Pacing::Lockstep {
+                reply_timeout: Duration::from_secs(5),
+            }
+        },
+        max_cycles: cycles,
+        ..PlantNodeSettings::default()
+    }
+}
+
+fn reference_mode(realtime: bool) -> ReferenceMode {
+    if realtime {
+        ReferenceMode::Push
+    } else {
+        ReferenceMode::Pull
+    }
+}
+
+/// MPMCA node settings: talks to the plant at `plant`, listens for references at
+/// `reference_listen` (pull in lockstep, push in real time).
+pub fn mpmca_node_settings(
+    bind: SocketAddr,
+    plant: SocketAddr,
+    reference_listen: SocketAddr,
+    realtime: bool,
+) -> MpmcaNodeSettings {
+    MpmcaNodeSettings {
+        bind,
+        client: ClientSettings {
+            peer: Some(plant),
+            ..ClientSettings::default()
+        },
+        reference: Some(ReferenceLink {
+            listen: reference_listen,
+            mode: reference_mode(realtime),
+            ..ReferenceLink::default()
+        }),
+    }
+}
+
+/// Vehicle node settings: sends to the MPMCA's reference socket `mpmca`.
+pub fn vehicle_node_settings(
+    mpmca: SocketAddr,
+    cycles: u64,
+    realtime: bool,
+) -> VehicleNodeSettings {
+    VehicleNodeSettings {
+        mode: reference_mode(realtime),
+        max_steps: cycles + 1,
+        ..VehicleNodeSettings::to(mpmca)
+    }
 }
 
 /// The neutral pose x̂ of the MPC configuration, as an axis vector.

@@ -9,4 +9,7 @@ pub mod bench_rsi;
 pub mod bench_vehicle;
 pub mod identify;
 mod identify_csv;
+pub mod node_mpmca;
+pub mod node_plant;
+pub mod node_vehicle;
 pub mod run;

@@ -1,0 +1,38 @@
+//! `cuebench vehicle --mpmca ADDR`: the vehicle simulation (helicopter, pilot, prediction
+//! module) as its own process, sending ŷ and ŷp on the reference channel.
+
+use std::net::SocketAddr;
+
+use anyhow::Context;
+use cuebench::scenario::resolve;
+use cuebench::session::{build_vehicle_source, session_cycles, vehicle_node_settings};
+use hil::runtime::VehicleNode;
+
+/// Options of `cuebench vehicle`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The MPMCA's reference address.
+    #[arg(long)]
+    pub mpmca: SocketAddr,
+    /// Scenario (name or TOML file) whose `[vehicle]` and `[prediction]` sections apply.
+    #[arg(long, default_value = "default")]
+    pub scenario: String,
+    /// Push references on the wall clock instead of answering the MPMCA's pulls (lockstep).
+    #[arg(long)]
+    pub realtime: bool,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let scenario = resolve(&args.scenario)?;
+    let dt = scenario.prediction.dt;
+    let cycles = session_cycles(&scenario, dt);
+    let mut source = build_vehicle_source(&scenario, dt, cycles)?;
+    let node = VehicleNode::bind(vehicle_node_settings(args.mpmca, cycles, args.realtime))
+        .context("binding the vehicle node")?;
+    let report = node.run(&mut source).context("vehicle node")?;
+    println!(
+        "vehicle: {} steps, sender {:?}",
+        report.steps, report.sender
+    );
+    Ok(())
+}
