@@ -1,8 +1,8 @@
 //! `cuebench analyze pilot`: crossover, margins and closed-loop stability of every pilot-model
 //! loop (paper section 5.2.2, Table 4), and Bode plots like the paper's Fig. 9, 10 and 12.
 
-use cuebench::plot::{self, BodeCurve};
 use anyhow::Context;
+use cuebench::plot::{self, BodeCurve};
 use models::lti::{bode, log_space, Complex, LtiError};
 use models::pilot::{LoopAnalysis, LoopAnalysisSettings, PilotLoop, PilotParameters};
 use std::path::{Path, PathBuf};
