@@ -2,6 +2,8 @@
 //! oscillation model, EDP, washout filters, CMS kinematics). No I/O, no clocks: see
 //! ARCHITECTURE.md.
 
+#![warn(missing_docs)]
+
 pub mod cms;
 pub mod helicopter;
 pub mod lti;

@@ -3,7 +3,7 @@
 
 use super::polynomial::eigenvalues;
 use super::{expm, Complex, LtiError, StateSpace, TransferFunction};
-use nalgebra::{DMatrix, DVector, DVectorView};
+use nalgebra::{DMatrix, DVector, DVectorView, DVectorViewMut};
 
 /// A discrete-time system `x[k+1] = A x[k] + B u[k]`, `y[k] = C x[k] + D u[k]` with sample time
 /// `dt` (s). The matrices live in a [`StateSpace`] so series/parallel/feedback apply unchanged.
@@ -112,13 +112,14 @@ impl DiscreteStateSpace {
         DiscreteState::zeros(self.system.n_states())
     }
 
-    /// Output `y[k] = C x[k] + D u[k]` into `y` (len p), without advancing.
+    /// Output `y[k] = C x[k] + D u[k]` into the first p entries of `y`, without advancing.
+    /// Allocation-free. Panics if `u` has fewer than m or `y` fewer than p entries.
     pub fn output(&self, state: &DiscreteState, u: &[f64], y: &mut [f64]) {
         let s = &self.system;
         let u = DVectorView::from_slice(u, s.n_inputs());
-        for (i, yi) in y.iter_mut().enumerate().take(s.n_outputs()) {
-            *yi = s.c().row(i).dot(&state.x.transpose()) + s.d().row(i).dot(&u.transpose());
-        }
+        let mut y = DVectorViewMut::from_slice(&mut y[..s.n_outputs()], s.n_outputs());
+        y.gemv(1.0, s.c(), &state.x, 0.0);
+        y.gemv(1.0, s.d(), &u, 1.0);
     }
 
     /// One step: writes `y[k] = C x[k] + D u[k]` into `y` and advances
@@ -186,6 +187,33 @@ mod tests {
         let gc = s.b()[(0, 0)] * s.c()[(0, 0)];
         assert!((gc - (1.0 - (-a * dt).exp())).abs() < 1e-15);
         assert!((d.dc_gain().unwrap()[(0, 0)] - 1.0).abs() < 1e-13);
+    }
+
+    #[test]
+    fn zoh_matches_series_expanded_exponential() {
+        // Φ = Σ (A dt)^k / k!, Γ = Σ A^k dt^(k+1) / (k+1)! · B, summed to convergence (an
+        // independent computation of the ZOH integrals) for a 3-state, 2-input system.
+        let a = DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0, -6.0, -11.0, -6.0]);
+        let b = DMatrix::from_row_slice(3, 2, &[0.0, 1.0, 0.0, 0.5, 1.0, -2.0]);
+        let sys = StateSpace::new(
+            a.clone(),
+            b.clone(),
+            DMatrix::identity(3, 3),
+            DMatrix::zeros(3, 2),
+        )
+        .unwrap();
+        let dt = 0.05;
+        let d = zoh(&sys, dt).unwrap();
+        let mut phi = DMatrix::<f64>::identity(3, 3);
+        let mut gamma_sum = DMatrix::<f64>::identity(3, 3) * dt;
+        let mut term = DMatrix::<f64>::identity(3, 3);
+        for k in 1..40 {
+            term = &term * &a * (dt / k as f64); // (A dt)^k / k!
+            phi += &term;
+            gamma_sum += &term * (dt / (k + 1) as f64);
+        }
+        assert!((d.system().a() - &phi).amax() < 1e-14);
+        assert!((d.system().b() - gamma_sum * &b).amax() < 1e-14);
     }
 
     #[test]
