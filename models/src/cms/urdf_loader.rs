@@ -198,6 +198,16 @@ impl Checker<'_> {
                 effort: self.finite(&element, "limit effort", joint.limit.effort)?,
             }),
             JointKind::Revolute | JointKind::Prismatic => {
+                let l = &joint.limit;
+                // urdf-rs fills an absent <limit> with zeros.
+                if l.lower == 0.0 && l.upper == 0.0 && l.velocity == 0.0 {
+                    return Err(CmsError::Chain {
+                        file: self.file.to_string(),
+                        message: format!(
+                            "{element} has no <limit> (lower, upper and velocity are required)"
+                        ),
+                    });
+                }
                 let lower = self.finite(&element, "limit lower", joint.limit.lower)?;
                 let upper = self.finite(&element, "limit upper", joint.limit.upper)?;
                 if lower >= upper {
@@ -226,6 +236,30 @@ impl Checker<'_> {
             limit,
         })
     }
+}
+
+/// Indices of the eight axis joints in `joints`, checking that each exists with the right type.
+fn axis_joint_indices(joints: &[ModelJoint], file: &str) -> Result<[usize; N_AXES], CmsError> {
+    let mut axis_joints = [0usize; N_AXES];
+    for (axis, name) in AXIS_JOINT_NAMES.iter().enumerate() {
+        let k =
+            joints
+                .iter()
+                .position(|j| j.name == *name)
+                .ok_or_else(|| CmsError::MissingJoint {
+                    file: file.to_string(),
+                    joint: name.to_string(),
+                    axis,
+                })?;
+        expected_kind(axis, joints[k].kind).map_err(|expected| CmsError::WrongJointType {
+            file: file.to_string(),
+            joint: name.to_string(),
+            found: format!("{:?}", joints[k].kind).to_lowercase(),
+            expected: expected.into(),
+        })?;
+        axis_joints[axis] = k;
+    }
+    Ok(axis_joints)
 }
 
 /// Parses and validates URDF text; `file` names the source in errors.
@@ -272,6 +306,8 @@ pub(crate) fn load_model(urdf: &str, file: &str) -> Result<CmsModel, CmsError> {
             )));
         }
     }
+    // Report missing or mistyped axes before any structural consequence of them.
+    axis_joint_indices(&joints_unsorted, file)?;
     let roots: Vec<usize> = (0..links.len())
         .filter(|&l| !joints_unsorted.iter().any(|j| j.child == l))
         .collect();
@@ -324,26 +360,7 @@ pub(crate) fn load_model(urdf: &str, file: &str) -> Result<CmsModel, CmsError> {
         context: "the cabin body".into(),
     })?;
 
-    // Axis joints: exist, right type.
-    let mut axis_joints = [0usize; N_AXES];
-    for (axis, name) in AXIS_JOINT_NAMES.iter().enumerate() {
-        let k =
-            joints
-                .iter()
-                .position(|j| j.name == *name)
-                .ok_or_else(|| CmsError::MissingJoint {
-                    file: file.to_string(),
-                    joint: name.to_string(),
-                    axis,
-                })?;
-        expected_kind(axis, joints[k].kind).map_err(|expected| CmsError::WrongJointType {
-            file: file.to_string(),
-            joint: name.to_string(),
-            found: format!("{:?}", joints[k].kind).to_lowercase(),
-            expected: expected.into(),
-        })?;
-        axis_joints[axis] = k;
-    }
+    let axis_joints = axis_joint_indices(&joints, file)?;
     // Every movable joint must be one of the axes.
     if let Some(j) = joints
         .iter()
