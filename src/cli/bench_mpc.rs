@@ -9,6 +9,7 @@ use std::time::{Duration, Instant};
 use controller::config::TerminalConstraint;
 use controller::dims::{AxisVector, OutputVector, N_AXES};
 use controller::qp::QpSolution;
+use controller::riccati::{HessianShift, Riccati};
 use controller::{
     AdmmSettings, AdmmSolver, ClarabelSolver, Clock, CycleInput, MpcConfig, Mpmca, QpSolver,
     StandInModel,
@@ -47,6 +48,9 @@ pub struct Args {
     /// ADMM relative tolerance.
     #[arg(long, default_value_t = AdmmSettings::default().eps_rel)]
     pub eps_rel: f64,
+    /// Output model: `cms` (the URDF kinematics, models::cms) or `stand-in` (analytic).
+    #[arg(long, default_value = "cms")]
+    pub model: String,
     /// ADMM constraint screening fraction (≥ 1: no screening).
     #[arg(long, default_value_t = AdmmSettings::default().screen_fraction)]
     pub screen_fraction: f64,
@@ -101,6 +105,7 @@ fn percentiles(v: &mut [f64]) -> Percentiles {
 
 #[derive(Serialize)]
 struct Summary {
+    riccati_factorisation: Percentiles,
     horizon_steps: usize,
     cycles: usize,
     solver: &'static str,
@@ -132,7 +137,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     config.validate()?;
     let neutral = AxisVector::from_column_slice(&config.neutral[..N_AXES]);
-    let model = StandInModel::new(neutral);
+    match args.model.as_str() {
+        "cms" => run_with(args, config, models::cms::Cms::default_fixture(), neutral),
+        "stand-in" => run_with(args, config, StandInModel::new(neutral), neutral),
+        other => anyhow::bail!("--model: expected `cms` or `stand-in`, got `{other}`"),
+    }
+}
+
+fn run_with<M: controller::OutputModel>(
+    args: Args,
+    config: MpcConfig,
+    model: M,
+    neutral: AxisVector,
+) -> anyhow::Result<()> {
     let n = args.n;
     let dt = config.cycle_time;
     let settings = AdmmSettings {
@@ -206,12 +223,27 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let mut s = solve_times.clone();
         percentiles(&mut s).p50_ms
     };
+    // One structured Riccati factorisation of the last QP, repeated (the per-QP fixed cost).
+    let mut factor_times = Vec::new();
+    {
+        let qp = mpmca.last_qp();
+        let mut riccati = Riccati::new(n);
+        let shift = HessianShift::zeros(n);
+        for _ in 0..20 {
+            let t0 = clock.now();
+            riccati
+                .factor(qp, &shift)
+                .map_err(|e| anyhow::anyhow!("{e}"))?;
+            factor_times.push((clock.now() - t0).as_secs_f64());
+        }
+    }
     iterations.sort_unstable();
     let tracking_rms_om = err2.map(|e| (e / args.cycles as f64).sqrt());
     let clarabel_qps = clarabel_times.len();
     let clarabel_time = (clarabel_qps > 0).then(|| percentiles(&mut clarabel_times));
     clarabel_iterations.sort_unstable();
     let summary = Summary {
+        riccati_factorisation: percentiles(&mut factor_times),
         horizon_steps: n,
         cycles: args.cycles,
         solver: "admm-riccati",
@@ -249,6 +281,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!(
             "  iterations  p50 {}  max {}",
             summary.iterations_p50, summary.iterations_max
+        );
+        println!(
+            "  one Riccati factorisation (N = {n}) {}",
+            p(&summary.riccati_factorisation)
         );
         println!("  statuses    {:?}", summary.statuses);
         println!("  sources     {:?}", summary.sources);
