@@ -165,3 +165,28 @@ fn admm_matches_clarabel_on_geometric_grid() {
         compare(qp, &format!("geometric {i}"));
     }
 }
+
+#[test]
+fn admm_matches_clarabel_on_cms_kinematics_qp() {
+    use controller::dims::*;
+    use controller::qp::StageQp;
+    use controller::qp_builder::{LinearOutput, QpBuilder};
+    use controller::OutputModel;
+    // A QP linearised with the URDF kinematics (models::cms) at rest at x̂ with a lateral cue.
+    let config = common::config_with_horizon(25);
+    let builder = QpBuilder::new(&config);
+    let n = builder.stages();
+    let cms = models::cms::Cms::default_fixture();
+    let q0 = common::neutral_axes(&config);
+    let jac = OutputModel::output_jacobians(&cms, &q0, &AxisVector::zeros(), &AxisVector::zeros());
+    let om = &builder.om[0];
+    let mut x0 = StateVector::zeros();
+    x0.fixed_rows_mut::<N_AXES>(0).copy_from(&q0);
+    x0.fixed_rows_mut::<N_OM>(IO)
+        .copy_from(&om.steady_state(&jac.y.fixed_rows::<3>(0).into_owned()));
+    let lin = vec![LinearOutput::new(&jac, &x0, &InputVector::zeros()); n];
+    let reference = vec![jac.y + OutputVector::new(0.5, 1.0, 0.0, 0.0, 0.0, 0.05); n];
+    let mut qp = StageQp::zeros(n);
+    builder.build(&mut qp, &x0, &lin, &reference);
+    compare(&qp, "cms");
+}

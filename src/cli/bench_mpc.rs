@@ -118,6 +118,7 @@ struct Summary {
     filtered_setpoints: usize,
     tracking_rms_om: [f64; 6],
     clarabel_qps: usize,
+    clarabel_statuses: BTreeMap<String, usize>,
     clarabel_time: Option<Percentiles>,
     clarabel_iterations_p50: Option<usize>,
     clarabel_over_structured_median_ratio: Option<f64>,
@@ -174,6 +175,7 @@ fn run_with<M: controller::OutputModel>(
     let mut err2 = [0.0; 6];
     let mut clarabel_times = Vec::new();
     let mut clarabel_iterations = Vec::new();
+    let mut clarabel_statuses = BTreeMap::new();
     let mut rel_err_max: f64 = 0.0;
     let mut clarabel = ClarabelSolver::default();
     for cycle in 0..args.cycles {
@@ -202,14 +204,20 @@ fn run_with<M: controller::OutputModel>(
         q = AxisVector::from(out.setpoint.position);
         v = AxisVector::from(out.setpoint.velocity);
         let solved = out.source == controller::PlanSource::Solved;
-        if args.clarabel_every > 0 && cycle % args.clarabel_every == 0 && solved {
+        if args.clarabel_every > 0 && cycle % args.clarabel_every == 0 {
             let qp = mpmca.last_qp().clone();
             let mut sol = QpSolution::zeros(n);
             let rep = clarabel.solve(&qp, &mut sol, &clock, None);
+            *clarabel_statuses
+                .entry(format!("{:?}", rep.status))
+                .or_insert(0) += 1;
             clarabel_times.push(rep.solve_time.as_secs_f64());
             clarabel_iterations.push(rep.iterations);
             // Agreement of the real-time (loose-tolerance) solution, inputs from stage 1 on
             // (stage 0 went through the safety filter).
+            if !solved {
+                continue;
+            }
             let plan = mpmca.plan();
             let (mut d, mut s) = (0.0, 0.0);
             for k in 1..n {
@@ -256,6 +264,7 @@ fn run_with<M: controller::OutputModel>(
         filtered_setpoints: filtered,
         tracking_rms_om,
         clarabel_qps,
+        clarabel_statuses,
         clarabel_iterations_p50: clarabel_iterations.get(clarabel_qps / 2).copied(),
         clarabel_over_structured_median_ratio: clarabel_time
             .as_ref()
@@ -295,9 +304,10 @@ fn run_with<M: controller::OutputModel>(
         );
         if let Some(c) = &summary.clarabel_time {
             println!(
-                "  clarabel    {} on {} QPs, iterations p50 {:?}",
+                "  clarabel    {} on {} QPs ({:?}), iterations p50 {:?}",
                 p(c),
                 clarabel_qps,
+                summary.clarabel_statuses,
                 summary.clarabel_iterations_p50
             );
             println!(
