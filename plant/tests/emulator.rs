@@ -427,3 +427,42 @@ fn identical_inputs_give_bit_identical_outputs() {
     };
     assert_eq!(run(), run());
 }
+
+#[test]
+fn rapier_bodies_match_the_kinematic_model_at_random_poses() {
+    // Independent reference: Cms::output at rest gives the gravity direction in H from the
+    // kinematic model's own forward kinematics, and clearance_at_pose the distances from its
+    // link poses. The rapier build (lumped bodies, joint frames, axis signs, mount, IMU) must
+    // reproduce both at any pose.
+    let cms = Cms::default_fixture();
+    let limits = *cms.limits();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(11);
+    for _ in 0..3 {
+        let q: [f64; N_AXES] = std::array::from_fn(|i| {
+            let (lo, hi) = if i == 1 {
+                (-3.0, 3.0)
+            } else {
+                (limits.position_min[i], limits.position_max[i])
+            };
+            rng.random_range(lo + 0.05 * (hi - lo)..hi - 0.05 * (hi - lo))
+        });
+        let config = PlantConfig {
+            initial_position: Some(q),
+            ..PlantConfig::default()
+        };
+        let mut plant = Plant::new(&cms, config).unwrap();
+        let qv = AxisVector::from(q);
+        let r = plant.cycle(Some(&AxisCommand::hold(qv)));
+        let ye = cms.output(&qv, &AxisVector::zeros(), &AxisVector::zeros());
+        let d = (r.output_measured - ye).amax();
+        assert!(d < 1e-6, "q {q:?}: |y^m − y^e| = {d}");
+        let expected = plant::clearance_at_pose(&cms, &qv, &CollisionConfig::default()).unwrap();
+        let dc = (r.clearance_min_m - expected.minimum.distance_m).abs();
+        assert!(
+            dc < 1e-6,
+            "q {q:?}: clearance {} vs {}",
+            r.clearance_min_m,
+            expected.minimum.distance_m
+        );
+    }
+}
