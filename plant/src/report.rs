@@ -16,7 +16,9 @@ pub struct CycleReport {
     pub time_s: f64,
     /// Measured axis positions q.
     pub position_measured: AxisVector,
-    /// Measured axis velocities q̇.
+    /// Measured axis velocities q̇: rapier's (symplectic Euler) step velocity, i.e. the mean
+    /// over the last physics step, which lags the instantaneous value by Δt/2 (≈ 2.5e-4 rad/s
+    /// at 0.5 rad/s², 1 ms).
     pub velocity_measured: AxisVector,
     /// Measured axis accelerations q̈ (backward difference over the last physics step).
     pub acceleration_measured: AxisVector,
