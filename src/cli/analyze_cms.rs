@@ -158,10 +158,30 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         None => cms.neutral(),
     };
     let r = report(&cms, &q);
+    // Collision clearance of the cabin (with the person) at this pose, from the URDF's
+    // collision shapes (parry3d, the same monitor the plant runs every physics step).
+    let clearance = plant::clearance_at_pose(&cms, &q, &plant::CollisionConfig::default())
+        .map_err(|e| anyhow::anyhow!("clearance at the pose: {e}"))?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&r)?);
+        let mut v = serde_json::to_value(&r)?;
+        v["clearance"] = serde_json::to_value(&clearance)?;
+        println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         print_text(&r);
+        let m = &clearance.minimum;
+        println!(
+            "minimum clearance: {:.4} m ({} to {}); configured stop below {} m",
+            m.distance_m,
+            m.cabin_shape,
+            m.other_shape,
+            plant::CollisionConfig::default().clearance_stop_m
+        );
+        for p in &clearance.pairs {
+            println!(
+                "  {:<28} {:<28} {:>8.4} m",
+                p.cabin_shape, p.other_shape, p.distance_m
+            );
+        }
     }
     Ok(())
 }

@@ -103,7 +103,10 @@ impl MotionServer for PlantServer {
         if outcome.stop.is_some() {
             self.plant.request_stop();
         }
-        let command = outcome.correction.map(|c| {
+        // A late cycle (no fresh reply) is a missing command for the plant: it continues the
+        // last set-point at constant velocity and stops after its configured count.
+        let fresh = outcome.correction.filter(|_| outcome.fresh);
+        let command = fresh.map(|c| {
             let mut position = self.start;
             for (i, p) in position.iter_mut().enumerate() {
                 *p += c.position[i];
