@@ -240,11 +240,8 @@ impl Scenario {
                 ),
             ));
         }
-        if v.source == VehicleSource::Gamepad {
-            return Err(self.key_error(
-                "vehicle.source",
-                "the \"gamepad\" pilot source is not built yet (issue 7); use synthetic or recorded",
-            ));
+        if let Err((field, message)) = v.gamepad.validate() {
+            return Err(self.key_error(&format!("vehicle.gamepad.{field}"), message));
         }
         let p = &self.prediction;
         positive("prediction.dt", p.dt)?;

@@ -19,6 +19,7 @@ pub struct ScenarioEntry {
 const HOVER_CWA: &str = include_str!("../../fixtures/scenarios/hover-cwa.toml");
 const HOVER_EDP: &str = include_str!("../../fixtures/scenarios/hover-edp.toml");
 const HOVER_RECORDED: &str = include_str!("../../fixtures/scenarios/hover-recorded.toml");
+const HOVER_GAMEPAD: &str = include_str!("../../fixtures/scenarios/hover-gamepad.toml");
 
 /// Reference channels excited by the doublet and sum-of-sines scenarios (Table 3: specific
 /// force per axis).
@@ -47,6 +48,12 @@ pub fn registry() -> Vec<ScenarioEntry> {
             name: "hover-recorded".into(),
             summary: "the default hover replayed from recorded control inputs".into(),
             overlay: HOVER_RECORDED.into(),
+        },
+        ScenarioEntry {
+            name: "hover-gamepad".into(),
+            summary: "the default hover flown with a gamepad in real time (feature `gamepad`)"
+                .into(),
+            overlay: HOVER_GAMEPAD.into(),
         },
     ];
     for ch in EXCITED_CHANNELS {

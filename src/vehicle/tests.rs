@@ -130,3 +130,120 @@ fn recorded_fixture_loads_and_covers_a_minute() {
         }
     }
 }
+
+/// A stick that plays back scripted raw axes, then reports no reading (`None`).
+struct ScriptedStick {
+    axes: Vec<[f64; 4]>,
+    next: usize,
+}
+
+impl StickSource for ScriptedStick {
+    fn poll(&mut self) -> Option<[f64; 4]> {
+        let a = self.axes.get(self.next).copied();
+        self.next += 1;
+        a
+    }
+}
+
+/// `[vehicle.gamepad]` as the identity: left x → δr, left y → δp, right x → δψ, right y → δc,
+/// sign 1, no dead zone, no expo, scale 1, trim 0.
+fn identity_gamepad(v: &mut VehicleSettings) {
+    v.source = VehicleSource::Gamepad;
+    let axes = [
+        StickAxis::LeftX,
+        StickAxis::LeftY,
+        StickAxis::RightX,
+        StickAxis::RightY,
+    ];
+    let g = &mut v.gamepad;
+    for (m, axis) in [&mut g.roll, &mut g.pitch, &mut g.pedals, &mut g.collective]
+        .into_iter()
+        .zip(axes)
+    {
+        *m = AxisMapping {
+            axis,
+            sign: 1.0,
+            dead_zone: 0.0,
+            expo: 0.0,
+            scale: 1.0,
+            trim: 0.0,
+        };
+    }
+}
+
+#[test]
+fn a_stick_replaying_the_synthetic_inputs_flies_the_same_flight_bit_for_bit() {
+    // Independent reference: the synthetic flight itself. Through the identity mapping the stick
+    // delivers exactly the pilot's applied inputs, so every frame (reference, PMP prediction
+    // from the estimated pilot state, inputs) must match.
+    let s = from_overlay_str("duration = 2.0\n", "short.toml").unwrap();
+    let mut v = Vehicle::from_scenario(&s).unwrap();
+    let flown: Vec<ReferenceFrame> = (0..150).map(|_| v.next_cycle().clone()).collect();
+    let axes: Vec<[f64; 4]> = v.applied_log().iter().map(|d| d.to_array()).collect();
+    let peak = axes.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
+    assert!(peak < 1.0, "inputs must fit the stick range, peak {peak}");
+    let mut settings = s.vehicle.clone();
+    identity_gamepad(&mut settings);
+    let stick = Box::new(ScriptedStick { axes, next: 0 });
+    let mut g = Vehicle::with_stick(&settings, &s.prediction, stick, 2.0).unwrap();
+    for (j, f) in flown.iter().enumerate() {
+        assert_eq!(g.next_cycle(), f, "cycle {j}");
+    }
+}
+
+#[test]
+fn a_lost_stick_holds_the_last_inputs() {
+    // Two vehicle steps of deflection, then `None`: every later step applies the second
+    // sample (mapped by the identity), not zero and not NaN.
+    let s = Scenario::default_embedded();
+    let mut settings = s.vehicle.clone();
+    identity_gamepad(&mut settings);
+    let held = [0.1, -0.05, 0.02, 0.03];
+    let stick = Box::new(ScriptedStick {
+        axes: vec![[0.2, 0.2, 0.2, 0.2], held],
+        next: 0,
+    });
+    let mut g = Vehicle::with_stick(&settings, &s.prediction, stick, 1.0).unwrap();
+    for _ in 0..5 {
+        g.next_cycle();
+    }
+    let log = g.applied_log();
+    assert_eq!(log[0].to_array(), [0.2; 4]);
+    assert!(log[1..].iter().all(|d| d.to_array() == held));
+    assert!(g.next_cycle().reference.iter().all(|x| x.is_finite()));
+}
+
+#[test]
+fn hover_gamepad_scenario_is_a_realtime_gamepad_flight() {
+    let s = by_name("hover-gamepad").unwrap();
+    assert_eq!(s.vehicle.source, VehicleSource::Gamepad);
+    assert_eq!(s.clock.mode, crate::scenario::ClockMode::Realtime);
+    // Documented defaults (fixtures/scenarios/default.toml): mode 2, pitch inverted.
+    assert_eq!(s.vehicle.gamepad.pitch.axis, StickAxis::RightY);
+    assert_eq!(s.vehicle.gamepad.pitch.sign, -1.0);
+    // A gamepad source without a stick is refused, naming what is missing.
+    let e = Vehicle::new(&s.vehicle, &s.prediction, None, 1.0)
+        .err()
+        .unwrap();
+    assert!(e.to_string().contains("needs its stick"), "{e}");
+}
+
+#[cfg(not(feature = "gamepad"))]
+#[test]
+fn without_the_feature_the_gamepad_source_says_how_to_build_it() {
+    let s = by_name("hover-gamepad").unwrap();
+    let e = Vehicle::from_scenario(&s).err().unwrap().to_string();
+    assert!(e.contains("--features gamepad"), "{e}");
+}
+
+#[test]
+fn a_bad_gamepad_key_is_named_in_the_scenario_error() {
+    let e = from_overlay_str("[vehicle.gamepad.pedals]\nexpo = 2.0\n", "pad.toml")
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("pad.toml") && e.contains("vehicle.gamepad.pedals.expo"),
+        "{e}"
+    );
+}

@@ -2,6 +2,8 @@
 
 use serde::Deserialize;
 
+use super::stick_mapping::GamepadSettings;
+
 /// What drives the vehicle node.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -11,7 +13,8 @@ pub enum VehicleSource {
     Synthetic,
     /// The helicopter driven by recorded control inputs ([`RecordedPilotSettings`]).
     Recorded,
-    /// The helicopter flown by a person with a gamepad (cargo feature `gamepad`).
+    /// The helicopter flown by a person with a gamepad (cargo feature `gamepad`;
+    /// [`GamepadSettings`]).
     Gamepad,
     /// A specific-force or angular-rate doublet as the reference, no helicopter
     /// ([`DoubletSettings`]).
@@ -119,6 +122,8 @@ pub struct VehicleSettings {
     pub synthetic: SyntheticPilotSettings,
     /// Used when `source = "recorded"`.
     pub recorded: RecordedPilotSettings,
+    /// Used when `source = "gamepad"`.
+    pub gamepad: GamepadSettings,
     /// Used when `source = "doublet"`.
     pub doublet: DoubletSettings,
     /// Used when `source = "sum_of_sines"`.

@@ -11,6 +11,8 @@ use models::pilot::PilotParameters;
 
 use super::excitation::{Excitation, SumOfSines};
 use super::recorded_inputs::RecordedInputs;
+use super::stick_mapping::StickMapping;
+use super::stick_source::StickSource;
 use super::synthetic_pilot::SyntheticPilot;
 use super::vehicle_error::VehicleError;
 use super::vehicle_settings::{VehicleSettings, VehicleSource};
@@ -36,6 +38,7 @@ pub struct ReferenceFrame {
 enum Drive {
     Synthetic(Box<SyntheticPilot>),
     Recorded(RecordedInputs),
+    Stick(Box<dyn StickSource>, Box<StickMapping>),
 }
 
 struct HelicopterSim {
@@ -69,7 +72,7 @@ pub struct Vehicle {
 
 impl Vehicle {
     /// Builds the vehicle of a scenario (reads the recorded-input file if it has one; a
-    /// relative path is relative to the working directory).
+    /// relative path is relative to the working directory) or opens its gamepad.
     pub fn from_scenario(s: &Scenario) -> Result<Vehicle, VehicleError> {
         let recorded = match s.vehicle.source {
             VehicleSource::Recorded => {
@@ -89,6 +92,14 @@ impl Vehicle {
             }
             _ => None,
         };
+        if s.vehicle.source == VehicleSource::Gamepad {
+            return Self::with_stick(
+                &s.vehicle,
+                &s.prediction,
+                open_gamepad(&s.vehicle)?,
+                s.duration,
+            );
+        }
         Self::new(&s.vehicle, &s.prediction, recorded, s.duration)
     }
 
@@ -98,6 +109,27 @@ impl Vehicle {
         vehicle: &VehicleSettings,
         prediction: &PredictionSettings,
         recorded: Option<RecordedInputs>,
+        duration: f64,
+    ) -> Result<Vehicle, VehicleError> {
+        Self::build(vehicle, prediction, recorded, None, duration)
+    }
+
+    /// Builds a gamepad-source vehicle flown through `stick` (polled once per vehicle step and
+    /// mapped by `vehicle.gamepad`); `duration` (s) sizes the input log once.
+    pub fn with_stick(
+        vehicle: &VehicleSettings,
+        prediction: &PredictionSettings,
+        stick: Box<dyn StickSource>,
+        duration: f64,
+    ) -> Result<Vehicle, VehicleError> {
+        Self::build(vehicle, prediction, None, Some(stick), duration)
+    }
+
+    fn build(
+        vehicle: &VehicleSettings,
+        prediction: &PredictionSettings,
+        recorded: Option<RecordedInputs>,
+        stick: Option<Box<dyn StickSource>>,
         duration: f64,
     ) -> Result<Vehicle, VehicleError> {
         let dt = vehicle.dt;
@@ -110,14 +142,25 @@ impl Vehicle {
         }
         let model = default_model().map_err(|e| VehicleError::Invalid(e.to_string()))?;
         let source = match vehicle.source {
-            VehicleSource::Synthetic | VehicleSource::Recorded => {
+            VehicleSource::Synthetic | VehicleSource::Recorded | VehicleSource::Gamepad => {
                 let stepper = HelicopterStepper::new(&model, &HelicopterStepperSettings { dt })
                     .map_err(|e| VehicleError::Invalid(format!("helicopter model: {e}")))?;
-                let drive = match (vehicle.source, recorded) {
-                    (VehicleSource::Recorded, Some(r)) => Drive::Recorded(r),
-                    (VehicleSource::Recorded, None) => {
+                let drive = match (vehicle.source, recorded, stick) {
+                    (VehicleSource::Recorded, Some(r), _) => Drive::Recorded(r),
+                    (VehicleSource::Recorded, None, _) => {
                         return Err(VehicleError::Invalid(
                             "a recorded source needs its recorded inputs".into(),
+                        ))
+                    }
+                    (VehicleSource::Gamepad, _, Some(stick)) => Drive::Stick(
+                        stick,
+                        Box::new(
+                            StickMapping::new(&vehicle.gamepad).map_err(VehicleError::Invalid)?,
+                        ),
+                    ),
+                    (VehicleSource::Gamepad, _, None) => {
+                        return Err(VehicleError::Invalid(
+                            "a gamepad source needs its stick (Vehicle::with_stick)".into(),
                         ))
                     }
                     _ => Drive::Synthetic(Box::new(SyntheticPilot::new(
@@ -139,11 +182,6 @@ impl Vehicle {
             VehicleSource::SumOfSines => Source::Excitation(Excitation::SumOfSines(
                 SumOfSines::new(&vehicle.sum_of_sines, vehicle.seed),
             )),
-            VehicleSource::Gamepad => {
-                return Err(VehicleError::Invalid(
-                    "the gamepad pilot source is not built yet".into(),
-                ))
-            }
         };
         let predictor = match prediction.method {
             PredictionMethod::Pmp => Predictor::Pmp(Box::new(
@@ -218,6 +256,9 @@ impl Vehicle {
                             let i = (k as usize).min(r.inputs.len() - 1);
                             r.inputs[i]
                         }
+                        Drive::Stick(stick, mapping) => {
+                            mapping.map(&stick.poll().unwrap_or([f64::NAN; 4]))
+                        }
                     };
                     if first {
                         let now = h.stepper.outputs(&h.state, &applied);
@@ -264,4 +305,22 @@ impl Vehicle {
         }
         &self.frame
     }
+}
+
+/// Opens the scenario's gamepad (cargo feature `gamepad`).
+#[cfg(feature = "gamepad")]
+fn open_gamepad(v: &VehicleSettings) -> Result<Box<dyn StickSource>, VehicleError> {
+    Ok(Box::new(super::gilrs_stick::GilrsStick::open(
+        v.gamepad.device,
+    )?))
+}
+
+/// Without the `gamepad` feature there is no device to open.
+#[cfg(not(feature = "gamepad"))]
+fn open_gamepad(_: &VehicleSettings) -> Result<Box<dyn StickSource>, VehicleError> {
+    Err(VehicleError::Invalid(
+        "vehicle.source = \"gamepad\" needs the gamepad feature: build with \
+         `cargo run --release --features gamepad -- run --scenario hover-gamepad --realtime`"
+            .into(),
+    ))
 }
