@@ -258,8 +258,11 @@ pub fn build_vehicle_source(
 ) -> anyhow::Result<VehicleSource> {
     let vehicle = Vehicle::from_scenario(scenario)
         .map_err(|e| anyhow::anyhow!("{}: [vehicle] {e}", scenario.name))?;
-    Ok(VehicleSource::new(vehicle, dt, cycles + 1))
+    Ok(VehicleSource::new(vehicle, dt, cycles))
 }
+
+/// In lockstep, the longest a node waits for its peer's next message before it gives up.
+pub const LOCKSTEP_PATIENCE: Duration = Duration::from_secs(60);
 
 /// Plant node settings: cycles of `dt` s, lockstep (5 s guard against a dead peer) or real
 /// time (reply deadline = one cycle).
@@ -280,8 +283,10 @@ pub fn plant_node_settings(
         pacing: if realtime {
             Pacing::RealTime
         } else {
+            // Lockstep: the plant waits for every reply; the timeout only guards against a dead
+            // controller (one cycle of a loaded machine in a debug build can take seconds).
             Pacing::Lockstep {
-                reply_timeout: Duration::from_secs(5),
+                reply_timeout: LOCKSTEP_PATIENCE,
             }
         },
         max_cycles: cycles,
@@ -328,6 +333,7 @@ pub fn vehicle_node_settings(
     VehicleNodeSettings {
         mode: reference_mode(realtime),
         max_steps: cycles + 1,
+        pull_patience: LOCKSTEP_PATIENCE,
         ..VehicleNodeSettings::to(mpmca)
     }
 }

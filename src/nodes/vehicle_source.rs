@@ -15,12 +15,13 @@ pub struct VehicleSource {
     frame: ReferenceFrame,
     step: Duration,
     cycles_left: u64,
+    last_time: f64,
     velocity_log: Vec<[f64; 3]>,
 }
 
 impl VehicleSource {
-    /// Wraps `vehicle` for a session of `cycles` control cycles of `cycle_s` seconds; the
-    /// first frame (t = 0) is computed here.
+    /// Wraps `vehicle` for a session of `cycles` control cycles of `cycle_s` seconds (it can
+    /// step one cycle beyond, for a last pull); the first frame (t = 0) is computed here.
     pub fn new(mut vehicle: Vehicle, cycle_s: f64, cycles: u64) -> Self {
         let frame = vehicle.next_cycle().clone();
         let mut velocity_log = Vec::with_capacity(cycles as usize + 1);
@@ -29,7 +30,8 @@ impl VehicleSource {
             vehicle,
             frame,
             step: Duration::from_secs_f64(cycle_s),
-            cycles_left: cycles,
+            cycles_left: cycles + 1,
+            last_time: cycles.saturating_sub(1) as f64 * cycle_s,
             velocity_log,
         }
     }
@@ -66,6 +68,10 @@ impl ReferenceSource for VehicleSource {
         out.current = self.frame.reference;
         out.prediction.clear();
         out.prediction.extend_from_slice(&self.frame.prediction);
+    }
+
+    fn finished(&self) -> bool {
+        self.frame.time + 0.5 * self.step.as_secs_f64() >= self.last_time
     }
 
     fn advance(&mut self) -> bool {

@@ -54,4 +54,11 @@ pub trait ReferenceSource {
     fn reference(&mut self, out: &mut Reference);
     /// Advance one step; `false` when the source is exhausted (the node ends).
     fn advance(&mut self) -> bool;
+    /// Whether the source has reached the last step the session needs. In pull mode the node
+    /// waits up to `VehicleNodeSettings::pull_patience` for the next pull before that (a slow
+    /// controller cycle is not the end of the session), and only `idle_timeout` after it.
+    /// Default: never (the node always waits `pull_patience`).
+    fn finished(&self) -> bool {
+        false
+    }
 }

@@ -23,6 +23,10 @@ pub struct VehicleNodeSettings {
     /// Pull mode: end after this long without a pull. Before the first pull the initial
     /// reference is re-sent every 100 ms. Default 2 s.
     pub idle_timeout: Duration,
+    /// Pull mode: longest wait for the next pull while the source is not finished (a
+    /// controller cycle in lockstep may take long on a loaded machine). Default 2 s (as
+    /// `idle_timeout`); sources that know their end ([`ReferenceSource::finished`]) can wait longer.
+    pub pull_patience: Duration,
     /// Push mode: steps to run at most. Default 10^6.
     pub max_steps: u64,
 }
@@ -35,6 +39,7 @@ impl VehicleNodeSettings {
             mpmca,
             mode: ReferenceMode::Pull,
             idle_timeout: Duration::from_secs(2),
+            pull_patience: Duration::from_secs(2),
             max_steps: 1_000_000,
         }
     }
@@ -109,20 +114,27 @@ impl VehicleNode {
                 loop {
                     let now = clock.now();
                     let quiet_since = last_pull.unwrap_or(Duration::ZERO);
-                    if now >= quiet_since + self.settings.idle_timeout && last_pull.is_some() {
+                    let patience = if exhausted || source.finished() {
+                        self.settings.idle_timeout
+                    } else {
+                        self.settings.pull_patience.max(self.settings.idle_timeout)
+                    };
+                    if now >= quiet_since + patience && last_pull.is_some() {
                         break;
                     }
                     let wait = if last_pull.is_none() {
                         now + Duration::from_millis(100)
                     } else {
-                        quiet_since + self.settings.idle_timeout
+                        quiet_since + patience
                     };
                     match self.transport.recv_until(&clock, Some(wait))? {
                         Some((from, bytes)) => sender.handle_datagram(clock.now(), from, bytes),
                         None => {
                             if last_pull.is_none() {
-                                if clock.now() >= self.settings.idle_timeout * 10 {
-                                    return Err(NodeError::NoPeer(self.settings.idle_timeout * 10));
+                                let first_wait = (self.settings.idle_timeout * 10)
+                                    .max(self.settings.pull_patience);
+                                if clock.now() >= first_wait {
+                                    return Err(NodeError::NoPeer(first_wait));
                                 }
                                 sender.send(clock.now(), &reference)?;
                             }
