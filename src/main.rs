@@ -33,6 +33,17 @@ enum Command {
     /// Benchmarks: medians and percentiles of the real-time parts.
     #[command(subcommand)]
     Bench(Bench),
+    /// The paper's experiments on the bench (run folders with JSON, CSV and PNG).
+    #[command(subcommand)]
+    Experiment(Experiment),
+}
+
+#[derive(Subcommand)]
+enum Experiment {
+    /// Experiment II: EDP over 13 α in 0.1–10 against PMP on recorded hover trials (Fig. 18).
+    Prediction(cli::experiment_prediction::Args),
+    /// Experiment III: hover score D (29) with the MPMCA and the CWA for synthetic pilots.
+    Cwa(cli::experiment_cwa::Args),
 }
 
 #[derive(Subcommand)]
@@ -72,6 +83,8 @@ fn main() -> std::process::ExitCode {
         Command::Bench(Bench::Plant(a)) => cli::bench_plant::run(a),
         Command::Bench(Bench::Rsi(a)) => cli::bench_rsi::run(a),
         Command::Bench(Bench::Vehicle(a)) => cli::bench_vehicle::run(a),
+        Command::Experiment(Experiment::Prediction(a)) => cli::experiment_prediction::run(a),
+        Command::Experiment(Experiment::Cwa(a)) => cli::experiment_cwa::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -7,6 +7,8 @@ pub mod bench_mpc;
 pub mod bench_plant;
 pub mod bench_rsi;
 pub mod bench_vehicle;
+pub mod experiment_cwa;
+pub mod experiment_prediction;
 pub mod identify;
 mod identify_csv;
 pub mod node_mpmca;

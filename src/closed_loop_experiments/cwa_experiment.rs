@@ -1,0 +1,203 @@
+//! Experiment III (paper section 5, Fig. 14/15): the hover score D (eq. (29)) of the synthetic
+//! pilot flying the default hover with the MPMCA and with the classic washout algorithm (CWA)
+//! driving the motion, for several pilots (vehicle seeds). The pilot flies in closed loop, so
+//! the cueing cannot change D unless the pilot model reacts to the motion; D shows whether the
+//! pilot hovers equally well with either algorithm.
+
+use std::sync::atomic::AtomicU64;
+use std::sync::Arc;
+
+use serde::Serialize;
+
+use super::parallel_sessions::{run_parallel, SharedProgress};
+use super::prediction_experiment::session_progress;
+use crate::run_folder::{RunInfo, Summary};
+use crate::scenario::{ControllerKind, Scenario};
+use crate::session::run_session;
+
+/// Settings of Experiment III.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CwaExperimentSettings {
+    /// Synthetic pilots: vehicle seeds (default 1..=5).
+    pub seeds: Vec<u64>,
+    /// Session length, s (default 60, the paper's trials).
+    pub duration: f64,
+    /// Start of the hover-score window, s (eq. (29): 5).
+    pub hover_score_start: f64,
+    /// Sessions run at once; default: available parallelism.
+    pub jobs: usize,
+}
+
+impl Default for CwaExperimentSettings {
+    fn default() -> Self {
+        Self {
+            seeds: (1..=5).collect(),
+            duration: 60.0,
+            hover_score_start: 5.0,
+            jobs: std::thread::available_parallelism().map_or(1, |n| n.get()),
+        }
+    }
+}
+
+/// D and J_y of one pilot with each algorithm.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PilotHoverScores {
+    /// Vehicle seed of the pilot.
+    pub seed: u64,
+    /// Eq. (29) with the MPMCA, m/s.
+    pub d_mpmca: Option<f64>,
+    /// Eq. (29) with the CWA, m/s.
+    pub d_cwa: Option<f64>,
+    /// Eq. (27) with the MPMCA.
+    pub j_y_mpmca: f64,
+    /// Eq. (27) with the CWA.
+    pub j_y_cwa: f64,
+}
+
+/// What Experiment III measured.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CwaReport {
+    /// Session length, s.
+    pub duration_s: f64,
+    /// Start of the hover-score window, s.
+    pub hover_score_start_s: f64,
+    /// One row per pilot.
+    pub pilots: Vec<PilotHoverScores>,
+    /// Mean D over pilots with the MPMCA and with the CWA, m/s (when every D exists).
+    pub mean_d_mpmca: Option<f64>,
+    /// Mean D with the CWA, m/s.
+    pub mean_d_cwa: Option<f64>,
+    /// Mean J_y with the MPMCA.
+    pub mean_j_y_mpmca: f64,
+    /// Mean J_y with the CWA.
+    pub mean_j_y_cwa: f64,
+}
+
+fn mean(v: impl Iterator<Item = f64>) -> f64 {
+    let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+    s / n as f64
+}
+
+fn mean_all(v: impl Iterator<Item = Option<f64>>) -> Option<f64> {
+    let v: Option<Vec<f64>> = v.collect();
+    v.filter(|v| !v.is_empty()).map(|v| mean(v.into_iter()))
+}
+
+/// Runs Experiment III: for every seed a session with the MPMCA and one with the CWA.
+pub fn run_cwa_experiment(
+    settings: &CwaExperimentSettings,
+    progress: Option<SharedProgress>,
+) -> anyhow::Result<CwaReport> {
+    if !(settings.duration.is_finite() && settings.duration > 0.0) {
+        anyhow::bail!(
+            "duration must be positive seconds, got {}",
+            settings.duration
+        );
+    }
+    let mut list = Vec::new();
+    for &seed in &settings.seeds {
+        for kind in [ControllerKind::Mpmca, ControllerKind::Cwa] {
+            let mut s = Scenario::default_embedded();
+            s.duration = settings.duration;
+            s.vehicle.seed = seed;
+            s.controller.kind = kind;
+            s.name = format!("cwa-experiment-seed{seed}-{}", s.controller_label());
+            list.push((seed, s));
+        }
+    }
+    let done = Arc::new(AtomicU64::new(0));
+    let results = run_parallel(&list, settings.jobs, |(seed, s)| {
+        let r = run_session(s, session_progress(&done, progress.clone()))
+            .map_err(|e| e.context(format!("seed {seed}, {}", s.controller_label())))?;
+        let info = RunInfo {
+            scenario: s.name.clone(),
+            controller: s.controller_label().into(),
+            prediction: s.prediction_label(),
+            cycle_dt: s.prediction.dt,
+            wall_time: r.wall_time_s,
+            hover_score_start: settings.hover_score_start,
+        };
+        anyhow::Ok(Summary::from_records(&r.records, &info))
+    });
+    let summaries = results.into_iter().collect::<anyhow::Result<Vec<_>>>()?;
+    let pilots: Vec<PilotHoverScores> = settings
+        .seeds
+        .iter()
+        .zip(summaries.chunks(2))
+        .map(|(&seed, pair)| PilotHoverScores {
+            seed,
+            d_mpmca: pair[0].hover_score_d,
+            d_cwa: pair[1].hover_score_d,
+            j_y_mpmca: pair[0].cueing_cost_j_y,
+            j_y_cwa: pair[1].cueing_cost_j_y,
+        })
+        .collect();
+    Ok(CwaReport {
+        duration_s: settings.duration,
+        hover_score_start_s: settings.hover_score_start,
+        mean_d_mpmca: mean_all(pilots.iter().map(|p| p.d_mpmca)),
+        mean_d_cwa: mean_all(pilots.iter().map(|p| p.d_cwa)),
+        mean_j_y_mpmca: mean(pilots.iter().map(|p| p.j_y_mpmca)),
+        mean_j_y_cwa: mean(pilots.iter().map(|p| p.j_y_cwa)),
+        pilots,
+    })
+}
+
+impl CwaReport {
+    /// CSV: `seed,d_mpmca,d_cwa,j_y_mpmca,j_y_cwa` (empty D when the run is too short).
+    pub fn csv(&self) -> String {
+        let o = |d: Option<f64>| d.map_or(String::new(), |d| format!("{d:.6e}"));
+        let mut s = String::from("seed,d_mpmca,d_cwa,j_y_mpmca,j_y_cwa\n");
+        for p in &self.pilots {
+            s += &format!(
+                "{},{},{},{:.6e},{:.6e}\n",
+                p.seed,
+                o(p.d_mpmca),
+                o(p.d_cwa),
+                p.j_y_mpmca,
+                p.j_y_cwa
+            );
+        }
+        s
+    }
+
+    /// Pretty JSON (non-finite numbers become `null`).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+    }
+
+    /// A short human table.
+    pub fn table(&self) -> String {
+        let o = |d: Option<f64>| d.map_or("-".to_string(), |d| format!("{d:.4}"));
+        let mut s = format!(
+            "Experiment III: {} pilot(s) × {} s, D (29) from {} s\n{:>6} {:>10} {:>10} {:>10} {:>10}\n",
+            self.pilots.len(),
+            self.duration_s,
+            self.hover_score_start_s,
+            "seed",
+            "D mpmca",
+            "D cwa",
+            "J_y mpmca",
+            "J_y cwa"
+        );
+        for p in &self.pilots {
+            s += &format!(
+                "{:>6} {:>10} {:>10} {:>10.4} {:>10.4}\n",
+                p.seed,
+                o(p.d_mpmca),
+                o(p.d_cwa),
+                p.j_y_mpmca,
+                p.j_y_cwa
+            );
+        }
+        s += &format!(
+            "{:>6} {:>10} {:>10} {:>10.4} {:>10.4}\n",
+            "mean",
+            o(self.mean_d_mpmca),
+            o(self.mean_d_cwa),
+            self.mean_j_y_mpmca,
+            self.mean_j_y_cwa
+        );
+        s
+    }
+}

@@ -1,0 +1,383 @@
+//! Experiment II (paper section 5, Fig. 18): the cueing cost J_y (eq. (27)) and the normalised
+//! error e (eq. (28)) of the closed loop on recorded hover trials, with the exponential decay
+//! prediction (EDP, eq. (16)) over an α grid and with the pilot-model prediction (PMP, Fig. 7).
+//! Every (trial, predictor) pair is one lockstep session; figures are averaged over trials.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+
+use serde::Serialize;
+
+use super::alpha_grid::experiment_alpha_grid;
+use super::hover_trials::hover_trial_path;
+use super::parallel_sessions::{run_parallel, SharedProgress};
+use crate::run_folder::{ChannelValues, RunInfo, Summary};
+use crate::scenario::{PredictionMethod, Scenario};
+use crate::session::{run_session, session_cycles};
+use crate::vehicle::VehicleSource;
+
+/// A predictor of Experiment II.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "method", rename_all = "lowercase")]
+pub enum Predictor {
+    /// Pilot-model prediction (Fig. 7), default `[prediction.pmp]` settings.
+    Pmp,
+    /// Exponential decay prediction, eq. (16), with decay rate `alpha` (1/s).
+    Edp {
+        /// Decay rate α, 1/s.
+        alpha: f64,
+    },
+}
+
+impl Predictor {
+    /// "pmp" or "edp α=…".
+    pub fn label(&self) -> String {
+        match self {
+            Predictor::Pmp => "pmp".into(),
+            Predictor::Edp { alpha } => format!("edp α={alpha:.4}"),
+        }
+    }
+
+    /// The EDP grid of Experiment II followed by the PMP.
+    pub fn experiment_set() -> Vec<Predictor> {
+        let mut v: Vec<Predictor> = experiment_alpha_grid()
+            .into_iter()
+            .map(|alpha| Predictor::Edp { alpha })
+            .collect();
+        v.push(Predictor::Pmp);
+        v
+    }
+}
+
+/// Settings of Experiment II.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PredictionExperimentSettings {
+    /// Trial numbers (files `hover_trial_{n}.csv` in `trials_dir`); default 1..=5.
+    pub trials: Vec<u32>,
+    /// Folder of the recorded trials; default `fixtures/pilot`.
+    pub trials_dir: PathBuf,
+    /// Session length, s (default 60: the whole trial).
+    pub duration: f64,
+    /// Predictors; default [`Predictor::experiment_set`] (13 EDP α and the PMP).
+    pub predictors: Vec<Predictor>,
+    /// Sessions run at once (worker threads); default: available parallelism.
+    pub jobs: usize,
+}
+
+impl Default for PredictionExperimentSettings {
+    fn default() -> Self {
+        Self {
+            trials: (1..=5).collect(),
+            trials_dir: PathBuf::from("fixtures/pilot"),
+            duration: 60.0,
+            predictors: Predictor::experiment_set(),
+            jobs: std::thread::available_parallelism().map_or(1, |n| n.get()),
+        }
+    }
+}
+
+/// The figures of one session (one trial, one predictor).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TrialResult {
+    /// Trial number.
+    pub trial: u32,
+    /// Predictor.
+    pub predictor: Predictor,
+    /// Eq. (27) of y^e against ŷ over the session (12 ms samples).
+    pub j_y: f64,
+    /// Eq. (28) per channel (dimensionless).
+    pub e: ChannelValues,
+    /// Wall time of the session, s.
+    pub wall_time_s: f64,
+}
+
+/// The figures of one predictor averaged over the trials.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PredictorMean {
+    /// Predictor.
+    pub predictor: Predictor,
+    /// Trials averaged.
+    pub trials: usize,
+    /// Mean of eq. (27) over trials.
+    pub j_y: f64,
+    /// Mean of eq. (28) over trials, per channel.
+    pub e: ChannelValues,
+}
+
+/// What Experiment II measured.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PredictionReport {
+    /// Session length, s.
+    pub duration_s: f64,
+    /// Trials used.
+    pub trials: Vec<u32>,
+    /// Every session.
+    pub sessions: Vec<TrialResult>,
+    /// Per predictor, in the settings' order.
+    pub means: Vec<PredictorMean>,
+    /// Whether the PMP's mean J_y is below every EDP's (issue 8's criterion); `None` without
+    /// both a PMP and an EDP.
+    pub pmp_below_every_edp: Option<bool>,
+    /// Lowest EDP mean J_y and its α.
+    pub best_edp: Option<(f64, f64)>,
+}
+
+/// Averages `results` per predictor, in the order of `predictors` (predictors without results
+/// are left out). Sums in trial order, so the same results give the same bits.
+pub fn aggregate(results: &[TrialResult], predictors: &[Predictor]) -> Vec<PredictorMean> {
+    predictors
+        .iter()
+        .filter_map(|p| {
+            let rows: Vec<&TrialResult> = results.iter().filter(|r| r.predictor == *p).collect();
+            if rows.is_empty() {
+                return None;
+            }
+            let n = rows.len() as f64;
+            let mut e = [0.0; 6];
+            let mut j = 0.0;
+            for r in &rows {
+                j += r.j_y;
+                let v = [r.e.fx, r.e.fy, r.e.fz, r.e.wx, r.e.wy, r.e.wz];
+                for (s, x) in e.iter_mut().zip(v) {
+                    *s += x;
+                }
+            }
+            Some(PredictorMean {
+                predictor: *p,
+                trials: rows.len(),
+                j_y: j / n,
+                e: e.map(|s| s / n).into(),
+            })
+        })
+        .collect()
+}
+
+/// The scenario of one session: the embedded default hover replayed from `trial_file`, for
+/// `duration` s, with `predictor`.
+pub fn prediction_scenario(trial_file: &Path, duration: f64, predictor: Predictor) -> Scenario {
+    let mut s = Scenario::default_embedded();
+    s.duration = duration;
+    s.vehicle.source = VehicleSource::Recorded;
+    s.vehicle.recorded.file = trial_file.to_string_lossy().into_owned();
+    match predictor {
+        Predictor::Pmp => s.prediction.method = PredictionMethod::Pmp,
+        Predictor::Edp { alpha } => {
+            s.prediction.method = PredictionMethod::Edp;
+            s.prediction.edp.alpha = alpha;
+        }
+    }
+    s.name = format!("prediction-{}", predictor.label());
+    s
+}
+
+/// Runs Experiment II: every (trial, predictor) session, `settings.jobs` at a time.
+/// `progress` gets the cycles done over all sessions (total: sessions × cycles per session).
+pub fn run_prediction_experiment(
+    settings: &PredictionExperimentSettings,
+    progress: Option<SharedProgress>,
+) -> anyhow::Result<PredictionReport> {
+    if !(settings.duration.is_finite() && settings.duration > 0.0) {
+        anyhow::bail!(
+            "duration must be positive seconds, got {}",
+            settings.duration
+        );
+    }
+    let mut jobs_list = Vec::new();
+    for &t in &settings.trials {
+        let file = hover_trial_path(&settings.trials_dir, t);
+        if !file.is_file() {
+            anyhow::bail!("trial {t}: recorded inputs {} not found", file.display());
+        }
+        for &p in &settings.predictors {
+            jobs_list.push((t, p, prediction_scenario(&file, settings.duration, p)));
+        }
+    }
+    let done = Arc::new(AtomicU64::new(0));
+    let results = run_parallel(&jobs_list, settings.jobs, |(trial, predictor, s)| {
+        let cb = session_progress(&done, progress.clone());
+        let r = run_session(s, cb)
+            .map_err(|e| e.context(format!("trial {trial}, {}", predictor.label())))?;
+        let info = RunInfo {
+            scenario: s.name.clone(),
+            controller: s.controller_label().into(),
+            prediction: s.prediction_label(),
+            cycle_dt: s.prediction.dt,
+            wall_time: r.wall_time_s,
+            hover_score_start: 5.0,
+        };
+        let sum = Summary::from_records(&r.records, &info);
+        anyhow::Ok(TrialResult {
+            trial: *trial,
+            predictor: *predictor,
+            j_y: sum.cueing_cost_j_y,
+            e: sum.normalized_error,
+            wall_time_s: r.wall_time_s,
+        })
+    });
+    let sessions = results.into_iter().collect::<anyhow::Result<Vec<_>>>()?;
+    let means = aggregate(&sessions, &settings.predictors);
+    let pmp = means.iter().find(|m| m.predictor == Predictor::Pmp);
+    let edp: Vec<(f64, f64)> = means
+        .iter()
+        .filter_map(|m| match m.predictor {
+            Predictor::Edp { alpha } => Some((alpha, m.j_y)),
+            Predictor::Pmp => None,
+        })
+        .collect();
+    let best_edp = edp.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1));
+    let pmp_below_every_edp = match (pmp, edp.is_empty()) {
+        (Some(p), false) => Some(edp.iter().all(|(_, j)| p.j_y < *j)),
+        _ => None,
+    };
+    Ok(PredictionReport {
+        duration_s: settings.duration,
+        trials: settings.trials.clone(),
+        sessions,
+        means,
+        pmp_below_every_edp,
+        best_edp,
+    })
+}
+
+/// A session's progress callback that adds its cycles to the shared count.
+pub(super) fn session_progress(
+    done: &Arc<AtomicU64>,
+    progress: Option<SharedProgress>,
+) -> Option<crate::session::Progress> {
+    let progress = progress?;
+    let done = Arc::clone(done);
+    let last = AtomicU64::new(0);
+    Some(Box::new(move |n: u64| {
+        let delta = n.saturating_sub(last.swap(n, Ordering::Relaxed));
+        let total = done.fetch_add(delta, Ordering::Relaxed) + delta;
+        progress(total);
+    }))
+}
+
+/// Control cycles of one session of `duration` s (for a progress total).
+pub fn cycles_per_session(duration: f64) -> u64 {
+    let s = Scenario::default_embedded();
+    let mut s2 = s.clone();
+    s2.duration = duration;
+    session_cycles(&s2, s.prediction.dt)
+}
+
+impl PredictionReport {
+    /// CSV of the means: `predictor,alpha,trials,j_y,e_fx,…,e_wz` (alpha empty for PMP).
+    pub fn means_csv(&self) -> String {
+        let mut s = String::from("predictor,alpha,trials,j_y,e_fx,e_fy,e_fz,e_wx,e_wy,e_wz\n");
+        for m in &self.means {
+            let (name, alpha) = match m.predictor {
+                Predictor::Pmp => ("pmp", String::new()),
+                Predictor::Edp { alpha } => ("edp", format!("{alpha:.6}")),
+            };
+            let e = &m.e;
+            s += &format!(
+                "{name},{alpha},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}\n",
+                m.trials, m.j_y, e.fx, e.fy, e.fz, e.wx, e.wy, e.wz
+            );
+        }
+        s
+    }
+
+    /// CSV of every session: `trial,predictor,alpha,j_y,e_fx,…,e_wz,wall_time_s`.
+    pub fn sessions_csv(&self) -> String {
+        let mut s =
+            String::from("trial,predictor,alpha,j_y,e_fx,e_fy,e_fz,e_wx,e_wy,e_wz,wall_time_s\n");
+        for r in &self.sessions {
+            let (name, alpha) = match r.predictor {
+                Predictor::Pmp => ("pmp", String::new()),
+                Predictor::Edp { alpha } => ("edp", format!("{alpha:.6}")),
+            };
+            let e = &r.e;
+            s += &format!(
+                "{},{name},{alpha},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.3}\n",
+                r.trial, r.j_y, e.fx, e.fy, e.fz, e.wx, e.wy, e.wz, r.wall_time_s
+            );
+        }
+        s
+    }
+
+    /// Pretty JSON (non-finite numbers become `null`).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+    }
+
+    /// Fig. 18: mean J_y against log10 α for the EDP, the PMP as a horizontal line, to `path`.
+    pub fn plot(&self, path: &Path) -> anyhow::Result<()> {
+        use crate::plot::{lines, Series};
+        let edp: Vec<(f64, f64)> = self
+            .means
+            .iter()
+            .filter_map(|m| match m.predictor {
+                Predictor::Edp { alpha } => Some((alpha.log10(), m.j_y)),
+                Predictor::Pmp => None,
+            })
+            .collect();
+        let mut series = vec![Series::new("EDP", edp.clone())];
+        if let Some(p) = self.means.iter().find(|m| m.predictor == Predictor::Pmp) {
+            let (x0, x1) = edp
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (x, _)| {
+                    (a.min(*x), b.max(*x))
+                });
+            let (x0, x1) = if x0.is_finite() {
+                (x0, x1)
+            } else {
+                (-1.0, 1.0)
+            };
+            series.push(Series::new("PMP", vec![(x0, p.j_y), (x1, p.j_y)]));
+        }
+        lines(
+            path,
+            &format!(
+                "Experiment II: J_y (27), mean of {} trial(s), {} s",
+                self.trials.len(),
+                self.duration_s
+            ),
+            "log10 α [α in 1/s]",
+            "J_y",
+            &series,
+        )
+    }
+
+    /// A short human table.
+    pub fn table(&self) -> String {
+        let mut s = format!(
+            "Experiment II: {} trial(s) × {} s, {} session(s)\n{:<14} {:>10}  {:>7} {:>7} {:>7} {:>7} {:>7} {:>7}\n",
+            self.trials.len(),
+            self.duration_s,
+            self.sessions.len(),
+            "predictor",
+            "J_y",
+            "e_fx",
+            "e_fy",
+            "e_fz",
+            "e_wx",
+            "e_wy",
+            "e_wz"
+        );
+        for m in &self.means {
+            let e = &m.e;
+            s += &format!(
+                "{:<14} {:>10.4}  {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>7.3}\n",
+                m.predictor.label(),
+                m.j_y,
+                e.fx,
+                e.fy,
+                e.fz,
+                e.wx,
+                e.wy,
+                e.wz
+            );
+        }
+        if let Some((a, j)) = self.best_edp {
+            s += &format!("best EDP: α = {a:.4} (J_y {j:.4})\n");
+        }
+        if let Some(b) = self.pmp_below_every_edp {
+            s += &format!("PMP below every EDP: {}\n", if b { "yes" } else { "NO" });
+        }
+        s
+    }
+}

@@ -1,0 +1,141 @@
+//! Experiments II and III (issue 8): the α grid, the averaging, the committed hover-trial
+//! fixtures and a tiny end-to-end run of each experiment.
+
+use cuebench::closed_loop_experiments::{
+    aggregate, experiment_alpha_grid, hover_trial_csv, hover_trial_path, run_cwa_experiment,
+    run_prediction_experiment, CwaExperimentSettings, PredictionExperimentSettings, Predictor,
+    TrialResult, TRIAL_DURATION_S,
+};
+use cuebench::run_folder::ChannelValues;
+use std::path::Path;
+
+#[test]
+fn alpha_grid_is_13_log_spaced_values_from_0_1_to_10() {
+    let a = experiment_alpha_grid();
+    // Issue 8: 13 values, log-spaced, covering 0.1–10.
+    assert_eq!(a.len(), 13);
+    assert_eq!(a[0], 0.1);
+    assert_eq!(a[12], 10.0);
+    // Log-spaced: constant ratio 100^(1/12) = 10^(1/6) between neighbours (analytic).
+    let r = 10f64.powf(1.0 / 6.0);
+    for w in a.windows(2) {
+        assert!((w[1] / w[0] - r).abs() < 1e-12, "{w:?}");
+    }
+    // The middle value is the geometric mean of the ends: 1.
+    assert!((a[6] - 1.0).abs() < 1e-12);
+    // The experiment set is the grid plus the PMP.
+    let set = Predictor::experiment_set();
+    assert_eq!(set.len(), 14);
+    assert_eq!(set[13], Predictor::Pmp);
+}
+
+fn result(trial: u32, predictor: Predictor, j_y: f64, e0: f64) -> TrialResult {
+    TrialResult {
+        trial,
+        predictor,
+        j_y,
+        e: [e0, 2.0 * e0, 0.0, 0.0, 0.0, 1.0].into(),
+        wall_time_s: 0.0,
+    }
+}
+
+#[test]
+fn aggregation_averages_each_predictor_over_its_trials() {
+    let edp = Predictor::Edp { alpha: 2.5 };
+    let other = Predictor::Edp { alpha: 0.1 };
+    let results = vec![
+        result(1, edp, 1.0, 0.5),
+        result(1, Predictor::Pmp, 0.2, 0.1),
+        result(2, edp, 3.0, 1.5),
+        result(2, Predictor::Pmp, 0.4, 0.3),
+    ];
+    let m = aggregate(&results, &[other, edp, Predictor::Pmp]);
+    // `other` has no results and is left out; the order follows the predictor list.
+    assert_eq!(m.len(), 2);
+    assert_eq!(m[0].predictor, edp);
+    assert_eq!(m[0].trials, 2);
+    // Means by hand: (1 + 3)/2 = 2, e_fx (0.5 + 1.5)/2 = 1, e_fy (1 + 3)/2 = 2, e_wz 1.
+    assert!((m[0].j_y - 2.0).abs() < 1e-15);
+    let want: ChannelValues = [1.0, 2.0, 0.0, 0.0, 0.0, 1.0].into();
+    assert_eq!(m[0].e, want);
+    // PMP: (0.2 + 0.4)/2 = 0.3, e_fx (0.1 + 0.3)/2 = 0.2.
+    assert!((m[1].j_y - 0.3).abs() < 1e-15);
+    assert!((m[1].e.fx - 0.2).abs() < 1e-15);
+}
+
+#[test]
+fn committed_hover_trials_are_reproduced_by_their_generator() {
+    // fixtures/pilot/hover_trial_{1..5}.csv were written by examples/record_hover_trials.rs;
+    // the generator must reproduce them byte for byte (same seed → same flight).
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/pilot");
+    for seed in 1..=5u32 {
+        let path = hover_trial_path(&dir, seed);
+        let committed = std::fs::read_to_string(&path).expect("fixture present");
+        let fresh = hover_trial_csv(u64::from(seed), TRIAL_DURATION_S).unwrap();
+        assert!(
+            committed == fresh,
+            "{} differs from its generator",
+            path.display()
+        );
+        // 60 s at 6 ms: 10 000 rows (+ header) — the paper's 60 s trials.
+        assert_eq!(committed.lines().count(), 10_001);
+    }
+    // Different pilots fly different trials.
+    let a = std::fs::read_to_string(hover_trial_path(&dir, 1)).unwrap();
+    let b = std::fs::read_to_string(hover_trial_path(&dir, 2)).unwrap();
+    assert_ne!(a, b);
+}
+
+#[test]
+fn tiny_prediction_experiment_gives_finite_figures_and_files() {
+    let settings = PredictionExperimentSettings {
+        trials: vec![1],
+        trials_dir: Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/pilot"),
+        duration: 0.6,
+        predictors: vec![Predictor::Edp { alpha: 2.5 }, Predictor::Pmp],
+        jobs: 2,
+    };
+    let report = run_prediction_experiment(&settings, None).unwrap();
+    assert_eq!(report.sessions.len(), 2);
+    assert_eq!(report.means.len(), 2);
+    for m in &report.means {
+        // J_y (27) is a sum of norms over 50 cycles: finite and positive (y^e ≠ ŷ in general:
+        // the MPMCA cannot track ŷ exactly).
+        assert!(m.j_y.is_finite() && m.j_y > 0.0, "{m:?}");
+        assert!(m.e.fz.is_finite() && m.e.wx.is_finite(), "{m:?}");
+    }
+    assert!(report.pmp_below_every_edp.is_some());
+    let dir = std::env::temp_dir().join(format!("cuebench-predexp-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("fig18.png");
+    report.plot(&png).unwrap();
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+    let json: serde_json::Value = serde_json::from_str(&report.to_json()).unwrap();
+    assert_eq!(json["means"][1]["predictor"]["method"], "pmp");
+    assert!(json["means"][0]["j_y"].as_f64().unwrap().is_finite());
+    // CSV: a header and one line per predictor.
+    assert_eq!(report.means_csv().lines().count(), 3);
+    assert_eq!(report.sessions_csv().lines().count(), 3);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn tiny_cwa_experiment_scores_both_algorithms() {
+    let settings = CwaExperimentSettings {
+        seeds: vec![1],
+        duration: 0.6,
+        hover_score_start: 0.1,
+        jobs: 2,
+    };
+    let r = run_cwa_experiment(&settings, None).unwrap();
+    assert_eq!(r.pilots.len(), 1);
+    let p = &r.pilots[0];
+    // D (29) is a mean speed, m/s: finite and ≥ 0; the hover starts at rest, so over 0.6 s the
+    // helicopter stays slow (< 1 m/s).
+    for d in [p.d_mpmca, p.d_cwa] {
+        let d = d.expect("record reaches past the window start");
+        assert!(d.is_finite() && (0.0..1.0).contains(&d), "{d}");
+    }
+    assert!(p.j_y_mpmca.is_finite() && p.j_y_cwa.is_finite());
+    assert_eq!(r.csv().lines().count(), 2);
+}
