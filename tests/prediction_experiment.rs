@@ -36,6 +36,8 @@ fn result(trial: u32, predictor: Predictor, j_y: f64, e0: f64) -> TrialResult {
         j_y,
         e: [e0, 2.0 * e0, 0.0, 0.0, 0.0, 1.0].into(),
         wall_time_s: 0.0,
+        cycles: 0,
+        early_stop: None,
     }
 }
 
@@ -105,6 +107,11 @@ fn tiny_prediction_experiment_gives_finite_figures_and_files() {
         assert!(m.e.fz.is_finite() && m.e.wx.is_finite(), "{m:?}");
     }
     assert!(report.pmp_below_every_edp.is_some());
+    // 0.6 s at 12 ms: 50 cycles per session; a session with fewer must carry its stop event.
+    for s in &report.sessions {
+        assert!(s.cycles >= 50 || s.early_stop.is_some(), "{s:?}");
+        assert!(s.cycles < 50 || s.early_stop.is_none(), "{s:?}");
+    }
     let dir = std::env::temp_dir().join(format!("cuebench-predexp-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let png = dir.join("fig18.png");

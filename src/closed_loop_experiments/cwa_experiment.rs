@@ -10,10 +10,10 @@ use std::sync::Arc;
 use serde::Serialize;
 
 use super::parallel_sessions::{run_parallel, SharedProgress};
-use super::prediction_experiment::session_progress;
+use super::prediction_experiment::{early_stop, session_progress};
 use crate::run_folder::{RunInfo, Summary};
 use crate::scenario::{ControllerKind, Scenario};
-use crate::session::run_session;
+use crate::session::{run_session, session_cycles};
 
 /// Settings of Experiment III.
 #[derive(Debug, Clone, PartialEq)]
@@ -52,6 +52,8 @@ pub struct PilotHoverScores {
     pub j_y_mpmca: f64,
     /// Eq. (27) with the CWA.
     pub j_y_cwa: f64,
+    /// Stop events of sessions that ended before their duration ("mpmca: …", "cwa: …").
+    pub early_stops: Vec<String>,
 }
 
 /// What Experiment III measured.
@@ -117,7 +119,9 @@ pub fn run_cwa_experiment(
             wall_time: r.wall_time_s,
             hover_score_start: settings.hover_score_start,
         };
-        anyhow::Ok(Summary::from_records(&r.records, &info))
+        let stop = early_stop(&r, session_cycles(s, s.prediction.dt))
+            .map(|e| format!("{}: {e}", s.controller_label()));
+        anyhow::Ok((Summary::from_records(&r.records, &info), stop))
     });
     let summaries = results.into_iter().collect::<anyhow::Result<Vec<_>>>()?;
     let pilots: Vec<PilotHoverScores> = settings
@@ -126,10 +130,11 @@ pub fn run_cwa_experiment(
         .zip(summaries.chunks(2))
         .map(|(&seed, pair)| PilotHoverScores {
             seed,
-            d_mpmca: pair[0].hover_score_d,
-            d_cwa: pair[1].hover_score_d,
-            j_y_mpmca: pair[0].cueing_cost_j_y,
-            j_y_cwa: pair[1].cueing_cost_j_y,
+            d_mpmca: pair[0].0.hover_score_d,
+            d_cwa: pair[1].0.hover_score_d,
+            j_y_mpmca: pair[0].0.cueing_cost_j_y,
+            j_y_cwa: pair[1].0.cueing_cost_j_y,
+            early_stops: pair.iter().filter_map(|p| p.1.clone()).collect(),
         })
         .collect();
     Ok(CwaReport {
@@ -198,6 +203,11 @@ impl CwaReport {
             self.mean_j_y_mpmca,
             self.mean_j_y_cwa
         );
+        for p in &self.pilots {
+            for e in &p.early_stops {
+                s += &format!("WARNING: seed {} ended early, {e}\n", p.seed);
+            }
+        }
         s
     }
 }

@@ -90,6 +90,11 @@ pub struct TrialResult {
     pub e: ChannelValues,
     /// Wall time of the session, s.
     pub wall_time_s: f64,
+    /// Control cycles recorded.
+    pub cycles: usize,
+    /// The plant's stop event if the session ended before its duration (figures then cover
+    /// fewer cycles), `None` for a complete session.
+    pub early_stop: Option<String>,
 }
 
 /// The figures of one predictor averaged over the trials.
@@ -213,6 +218,8 @@ pub fn run_prediction_experiment(
             j_y: sum.cueing_cost_j_y,
             e: sum.normalized_error,
             wall_time_s: r.wall_time_s,
+            cycles: r.records.len(),
+            early_stop: early_stop(&r, session_cycles(s, s.prediction.dt)),
         })
     });
     let sessions = results.into_iter().collect::<anyhow::Result<Vec<_>>>()?;
@@ -237,6 +244,17 @@ pub fn run_prediction_experiment(
         means,
         pmp_below_every_edp,
         best_edp,
+    })
+}
+
+/// The plant's stop event, if the session recorded fewer than `expected` cycles.
+pub(super) fn early_stop(r: &crate::session::SessionResult, expected: u64) -> Option<String> {
+    ((r.records.len() as u64) < expected).then(|| {
+        format!(
+            "{} of {expected} cycles; plant stop {:?}",
+            r.records.len(),
+            r.plant_summary.stop
+        )
     })
 }
 
@@ -283,8 +301,9 @@ impl PredictionReport {
 
     /// CSV of every session: `trial,predictor,alpha,j_y,e_fx,…,e_wz,wall_time_s`.
     pub fn sessions_csv(&self) -> String {
-        let mut s =
-            String::from("trial,predictor,alpha,j_y,e_fx,e_fy,e_fz,e_wx,e_wy,e_wz,wall_time_s\n");
+        let mut s = String::from(
+            "trial,predictor,alpha,j_y,e_fx,e_fy,e_fz,e_wx,e_wy,e_wz,wall_time_s,cycles\n",
+        );
         for r in &self.sessions {
             let (name, alpha) = match r.predictor {
                 Predictor::Pmp => ("pmp", String::new()),
@@ -292,8 +311,8 @@ impl PredictionReport {
             };
             let e = &r.e;
             s += &format!(
-                "{},{name},{alpha},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.3}\n",
-                r.trial, r.j_y, e.fx, e.fy, e.fz, e.wx, e.wy, e.wz, r.wall_time_s
+                "{},{name},{alpha},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.3},{}\n",
+                r.trial, r.j_y, e.fx, e.fy, e.fz, e.wx, e.wy, e.wz, r.wall_time_s, r.cycles
             );
         }
         s
@@ -374,6 +393,14 @@ impl PredictionReport {
         }
         if let Some((a, j)) = self.best_edp {
             s += &format!("best EDP: α = {a:.4} (J_y {j:.4})\n");
+        }
+        for r in self.sessions.iter().filter(|r| r.early_stop.is_some()) {
+            s += &format!(
+                "WARNING: trial {} {} ended early: {}\n",
+                r.trial,
+                r.predictor.label(),
+                r.early_stop.as_deref().unwrap_or("")
+            );
         }
         if let Some(b) = self.pmp_below_every_edp {
             s += &format!("PMP below every EDP: {}\n", if b { "yes" } else { "NO" });
