@@ -33,6 +33,15 @@ enum Command {
     /// Benchmarks: medians and percentiles of the real-time parts.
     #[command(subcommand)]
     Bench(Bench),
+    /// The paper's experiments on the bench (section 4).
+    #[command(subcommand)]
+    Experiment(Experiment),
+}
+
+#[derive(Subcommand)]
+enum Experiment {
+    /// Experiment I: doublets with and without the OM, RMS(f^e − f^m) (Table 3, Fig. 2/4/5).
+    Oscillation(cli::experiment_oscillation::Args),
 }
 
 #[derive(Subcommand)]
@@ -72,6 +81,7 @@ fn main() -> std::process::ExitCode {
         Command::Bench(Bench::Plant(a)) => cli::bench_plant::run(a),
         Command::Bench(Bench::Rsi(a)) => cli::bench_rsi::run(a),
         Command::Bench(Bench::Vehicle(a)) => cli::bench_vehicle::run(a),
+        Command::Experiment(Experiment::Oscillation(a)) => cli::experiment_oscillation::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -196,7 +196,14 @@ fn errors_name_file_line_and_column() {
         &["identify", "--from-csv", f, "--truth", &truth],
         "truth.json: not an OscillationModel",
     );
-    // No --from-csv: says what is missing.
-    fails_with(&["identify"], "--from-csv");
+    // A remote CMS is not supported yet: a clear error, before any session runs.
+    fails_with(
+        &["identify", "--cms", "10.0.0.2:49152"],
+        "identifying a remote CMS is not supported yet",
+    );
+    fails_with(
+        &["identify", "--from-csv", f, "--cms", "x"],
+        "exclude each other",
+    );
     let _ = std::fs::remove_dir_all(dir);
 }

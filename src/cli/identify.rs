@@ -2,10 +2,12 @@
 //! multisine experiment (paper section 4.1): eq. (9) from cross spectra, eq. (10) fitted by
 //! minimising eq. (11), reported in Table 2's form, with a Bode plot like Fig. 3.
 //!
-//! Today it reads a recording (`--from-csv`, format in `identify_csv.rs`); the closed-loop
-//! excitation through the MPMCA against the emulator calls the same library function,
-//! `models::identification::identify_axis`, on in-memory signals.
+//! Without `--from-csv` it excites each axis closed loop through the MPMCA against the emulator
+//! (`identify_closed_loop.rs`) and compares the identified poles with the configured mount
+//! modes; with `--from-csv` it reads a recording (format in `identify_csv.rs`). Both call
+//! `models::identification::identify_axis`.
 
+use super::identify_closed_loop::{identify_closed_loop, ClosedLoopAxis, ClosedLoopSettings};
 use super::identify_csv::{read_recording, AxisRecord, AxisRequest, Recording};
 use anyhow::{bail, Context};
 use cuebench::plot::{bode, BodeCurve};
@@ -39,9 +41,23 @@ pub struct Args {
     /// Axis to identify.
     #[arg(long, value_enum, default_value_t = AxisArg::All)]
     axis: AxisArg,
-    /// Write identify.json and bode_<axis>.png here.
+    /// Write identify.json and bode_<axis>.png here (closed loop: into a run folder
+    /// `identify-<timestamp>/` under DIR, default `runs`).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// Identify a remote CMS at this RSI address instead of the emulator (not supported yet).
+    #[arg(long, value_name = "ADDR")]
+    cms: Option<String>,
+    /// Closed loop: period of the multisine, s, rounded to whole 12 ms cycles (default: the
+    /// scenario's, 20 s).
+    #[arg(long)]
+    period_s: Option<f64>,
+    /// Closed loop: whole periods analysed after one lead-in period (≥ 2).
+    #[arg(long, default_value_t = 2)]
+    periods: usize,
+    /// Closed loop: number of sines (default: the scenario's, 15).
+    #[arg(long)]
+    line_count: Option<usize>,
     /// Print JSON instead of the table.
     #[arg(long)]
     json: bool,
@@ -92,6 +108,18 @@ struct AxisReport {
     lines: Vec<BlaLine>,
     configured: Option<OscillationAxis>,
     errors: Option<AxisErrors>,
+    /// Closed loop: the emulator's configured mount mode and the identified poles against it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    mount: Option<MountComparison>,
+}
+
+#[derive(serde::Serialize)]
+struct MountComparison {
+    configured: plant::MountMode,
+    pole_omega_relative: f64,
+    pole_zeta_absolute: f64,
+    /// |Δω|/ω ≤ 5 % and |Δζ| ≤ 0.02 (issue 8's criterion).
+    within_criterion: bool,
 }
 
 #[derive(serde::Serialize)]
@@ -104,11 +132,11 @@ struct AxisErrors {
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let Some(path) = args.from_csv.as_deref() else {
-        bail!(
-            "identify needs --from-csv FILE: the closed-loop excitation against the emulator \
-             (or --cms) is not wired into this command yet"
-        );
+        return run_closed_loop(&args);
     };
+    if args.cms.is_some() {
+        bail!("--cms and --from-csv exclude each other");
+    }
     if !(args.line_threshold > 0.0 && args.line_threshold < 1.0) {
         bail!(
             "--line-threshold must lie in (0, 1), got {}",
@@ -177,6 +205,106 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Closed loop against the emulator: one sum-of-sines session per axis.
+fn run_closed_loop(args: &Args) -> anyhow::Result<()> {
+    if let Some(addr) = &args.cms {
+        bail!(
+            "--cms {addr}: identifying a remote CMS is not supported yet; record f̂, f^e and f^m \
+             there and use --from-csv, or omit --cms to identify the emulator"
+        );
+    }
+    let axes: Vec<char> = match args.axis {
+        AxisArg::X => vec!['x'],
+        AxisArg::Y => vec!['y'],
+        AxisArg::Z => vec!['z'],
+        AxisArg::All => vec!['x', 'y', 'z'],
+    };
+    let settings = ClosedLoopSettings {
+        period_s: args.period_s,
+        periods: args.periods,
+        line_count: args.line_count,
+    };
+    let truth = args.truth.as_deref().map(load_truth).transpose()?;
+    let parent = args.out.clone().unwrap_or_else(|| PathBuf::from("runs"));
+    let folder = cuebench::run_folder::RunFolder::create(
+        &parent,
+        "identify",
+        &cuebench::run_folder::utc_timestamp(std::time::SystemTime::now()),
+    )?;
+    let mut results: Vec<ClosedLoopAxis> = Vec::new();
+    for &axis in &axes {
+        eprintln!("identify f{axis}: sum-of-sines session (MPMCA without OM, emulated plant)");
+        let step = std::sync::atomic::AtomicU64::new(0);
+        let progress = Box::new(move |k: u64, total: u64| {
+            let pct = 10 * k / total.max(1);
+            if pct > step.load(std::sync::atomic::Ordering::Relaxed) {
+                step.store(pct, std::sync::atomic::Ordering::Relaxed);
+                eprintln!("  f{axis}: {k}/{total} cycles");
+            }
+        });
+        let r = identify_closed_loop(axis, &settings, progress)?;
+        eprintln!(
+            "  f{axis}: done in {:.1} s wall, cost(11) {:.2e}",
+            r.wall_time_s, r.om.fit.cost
+        );
+        results.push(r);
+    }
+    let first = &results[0];
+    let mut report = Report {
+        file: format!(
+            "emulator, closed loop ({})",
+            results
+                .iter()
+                .map(|r| r.scenario.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        sample_time_s: first.sample_time_s,
+        samples: first.samples,
+        samples_per_period: first.layout.samples_per_period,
+        lead_in_samples: first.layout.lead_in_samples,
+        axes: Vec::new(),
+        plots: Vec::new(),
+    };
+    for r in &results {
+        let configured = truth.as_ref().map(|t| *axis_of(t, r.axis));
+        let rec = AxisRecord {
+            axis: r.axis,
+            reference: Vec::new(),
+            expected: Vec::new(),
+            measured: Vec::new(),
+        };
+        let mut a = axis_report(&rec, &r.om, configured);
+        a.mount = Some(mount_comparison(&r.om, &r.mount));
+        report.axes.push(a);
+        let p = folder.file(&format!("bode_{}.png", r.axis));
+        write_bode(&p, r.axis, &r.om, configured.as_ref())?;
+        report.plots.push(p.display().to_string());
+    }
+    let json_path = folder.file("identify.json");
+    std::fs::write(&json_path, serde_json::to_string_pretty(&report)?)
+        .with_context(|| format!("writing {}", json_path.display()))?;
+    report.plots.push(json_path.display().to_string());
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        print_table(&report);
+    }
+    Ok(())
+}
+
+fn mount_comparison(om: &IdentifiedOm, mount: &plant::MountMode) -> MountComparison {
+    let poles = om.fit.axis.poles;
+    let dw = poles.omega / mount.frequency_rad_s - 1.0;
+    let dz = poles.zeta - mount.damping_ratio;
+    MountComparison {
+        configured: *mount,
+        pole_omega_relative: dw,
+        pole_zeta_absolute: dz,
+        within_criterion: dw.abs() <= 0.05 && dz.abs() <= 0.02,
+    }
+}
+
 fn layout_of(recording: &Recording, path: &Path, args: &Args) -> anyhow::Result<RecordLayout> {
     let first = &recording.axes[0];
     let samples_per_period = match args.period_samples {
@@ -237,6 +365,7 @@ fn axis_report(
         periods: om.estimate.periods,
         lines: om.estimate.lines.clone(),
         configured,
+        mount: None,
         errors: configured.map(|t| AxisErrors {
             pole_omega_relative: got.poles.omega / t.poles.omega - 1.0,
             pole_zeta_absolute: got.poles.zeta - t.poles.zeta,
@@ -281,6 +410,17 @@ fn print_table(r: &Report) {
             a.lines.len(),
             a.periods
         );
+        if let Some(m) = &a.mount {
+            println!(
+                "     emulator mount: ω {:.2} rad/s, ζ {:.3}; identified poles ω {:+.2} %, ζ {:+.4} \
+                 ({} the 5 % / 0.02 criterion)",
+                m.configured.frequency_rad_s,
+                m.configured.damping_ratio,
+                100.0 * m.pole_omega_relative,
+                m.pole_zeta_absolute,
+                if m.within_criterion { "within" } else { "outside" }
+            );
+        }
         if let (Some(t), Some(e)) = (&a.configured, &a.errors) {
             println!(
                 "{:<37}{:<34}ω {:+.2} %, ζ {:+.4}; ω̄ {:+.2} %, ζ̄ {:+.4}",
