@@ -133,9 +133,10 @@ pub fn identify_closed_loop(
     let used = (1 + settings.periods) * n;
     if result.records.len() < used {
         bail!(
-            "{}: the session produced {} cycles, {used} needed",
+            "{}: the session produced {} cycles, {used} needed (plant stop: {:?})",
             scenario.name,
-            result.records.len()
+            result.records.len(),
+            result.plant_summary.stop
         );
     }
     let c = channel_index(axis);
