@@ -139,6 +139,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             eprintln!("oscillation: {name} ({} s)", scenario.duration);
             let result = run_session(&scenario, None).with_context(|| format!("session {name}"))?;
             let r = rms_error(&result.records, c);
+            let planned = cuebench::session::session_cycles(&scenario, scenario.prediction.dt);
+            let needed = planned.saturating_sub(result.measurement_lag_cycles as u64 + 2);
+            if (r.1 as u64) < needed {
+                bail!(
+                    "session {name} ended after {} of {planned} cycles (plant stop: {:?}); \
+                     Table 3 needs whole runs",
+                    r.1,
+                    result.plant_summary.stop
+                );
+            }
             eprintln!(
                 "  {name}: RMS(f^e − f^m) = {:.4} m/s² ({:.1} s wall)",
                 r.0, result.wall_time_s
