@@ -44,6 +44,8 @@ enum Experiment {
     Prediction(cli::experiment_prediction::Args),
     /// Experiment III: hover score D (29) with the MPMCA and the CWA for synthetic pilots.
     Cwa(cli::experiment_cwa::Args),
+    /// Experiment I: doublets with and without the OM, RMS(f^e − f^m) (Table 3, Fig. 2/4/5).
+    Oscillation(cli::experiment_oscillation::Args),
 }
 
 #[derive(Subcommand)]
@@ -85,6 +87,7 @@ fn main() -> std::process::ExitCode {
         Command::Bench(Bench::Vehicle(a)) => cli::bench_vehicle::run(a),
         Command::Experiment(Experiment::Prediction(a)) => cli::experiment_prediction::run(a),
         Command::Experiment(Experiment::Cwa(a)) => cli::experiment_cwa::run(a),
+        Command::Experiment(Experiment::Oscillation(a)) => cli::experiment_oscillation::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
