@@ -82,12 +82,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     )
     .with_context(|| format!("session `{}`", scenario.name))?;
     bar.finish_and_clear();
-    let summary = write_outputs(&folder, &scenario, &result)?;
+    let (summary, json) = write_outputs(&folder, &scenario, &result)?;
     if args.json {
-        println!("{summary}");
+        println!("{json}");
     } else {
-        let info = run_info(&scenario, &result);
-        println!("{}", Summary::from_records(&result.records, &info).table());
+        println!("{}", summary.table());
         let p = &result.plant_summary;
         println!(
             "plant: min clearance {:.3} m, stop {}, late replies {}",
@@ -113,12 +112,13 @@ fn run_info(scenario: &cuebench::scenario::Scenario, result: &SessionResult) -> 
     }
 }
 
-/// Writes recording, summary and plots; returns the summary JSON.
+/// Writes recording, summary and plots; returns the summary and its JSON (with the plant and
+/// protocol figures).
 pub fn write_outputs(
     folder: &RunFolder,
     scenario: &cuebench::scenario::Scenario,
     result: &SessionResult,
-) -> anyhow::Result<String> {
+) -> anyhow::Result<(Summary, String)> {
     let mut writer = folder.recording()?;
     for r in &result.records {
         writer
@@ -150,5 +150,5 @@ pub fn write_outputs(
     std::fs::write(folder.file("summary.json"), &text)
         .with_context(|| format!("writing {}", folder.file("summary.json").display()))?;
     write_run_plots(folder.path(), &result.records)?;
-    Ok(text)
+    Ok((summary, text))
 }
