@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use controller::washout::Cwa;
-use controller::{AdmmSettings, AdmmSolver, MpcConfig, Mpmca};
+use controller::{MpcConfig, Mpmca};
 use hil::rsi::{ClientSettings, ServerSettings};
 use hil::runtime::{
     MpmcaNode, MpmcaNodeSettings, Pacing, PlantNode, PlantNodeSettings, PlantReport, ReferenceLink,
@@ -119,14 +119,9 @@ pub fn build_controller(
     let (controller, shadow) = match scenario.controller.kind {
         ControllerKind::Mpmca => {
             let stages = parts.mpc.horizon_steps;
-            let solver = AdmmSolver::new(AdmmSettings::default(), stages);
-            let mpmca = Mpmca::new(
-                parts.mpc.clone(),
-                parts.cms.clone(),
-                Box::new(solver),
-                start,
-            )
-            .map_err(|e| anyhow::anyhow!("{}: [controller.mpmca] {e}", scenario.name))?;
+            let solver = parts.mpc.solver.build(stages);
+            let mpmca = Mpmca::new(parts.mpc.clone(), parts.cms.clone(), solver, start)
+                .map_err(|e| anyhow::anyhow!("{}: [controller.mpmca] {e}", scenario.name))?;
             let budget = realtime.then(|| Duration::from_secs_f64(dt * 0.8));
             (
                 CueingController::Mpmca {

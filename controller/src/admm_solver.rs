@@ -345,63 +345,8 @@ impl AdmmSolver {
         }
         // Dual residual: input stationarity with the dynamics multipliers from the adjoint pass
         // (which makes the state stationarity exact).
-        let (mut dual, mut dual_scale) = (0.0_f64, 0.0_f64);
-        let xn = &sol.x[n];
-        let mut nu = qp.terminal_q * xn + qp.terminal_qv + self.ct_x(qp, sol, n);
-        for k in (0..n).rev() {
-            let c = &qp.cost[k];
-            let (x, u) = (&sol.x[k], &sol.u[k]);
-            let grad_u = c.s.tr_mul(x) + c.r * u + c.rv;
-            let cty = sol.dual_u[k];
-            let btnu = qp.dynamics[k].bt_mul(&nu);
-            let ru = grad_u + cty + btnu;
-            dual = dual.max(ru.amax());
-            // Scale: every term of the residual (OSQP: max(‖Px‖, ‖A'y‖, ‖q‖)), including the
-            // state-constraint multipliers carried by ν.
-            dual_scale = dual_scale
-                .max(grad_u.amax())
-                .max(cty.amax())
-                .max(btnu.amax());
-            if k > 0 {
-                nu = c.q * x + c.s * u + c.qv + self.ct_x(qp, sol, k) + qp.dynamics[k].at_mul(&nu);
-            }
-        }
+        let (dual, dual_scale) = qp.stationarity(sol);
         (prim, prim_scale, dual, dual_scale)
-    }
-
-    /// C_x' y of state k (box and braking rows).
-    fn ct_x(&self, qp: &StageQp, sol: &QpSolution, k: usize) -> StateVector {
-        let mut v = sol.dual_x[k];
-        let s = &qp.state[k];
-        for j in 0..NB {
-            let yj = sol.dual_brake[k][j];
-            if yj != 0.0 {
-                let i = s.brake[j].axis;
-                v[i] += s.brake[j].coef_q * yj;
-                v[IV + i] += s.brake[j].coef_v * yj;
-            }
-        }
-        v
-    }
-
-    fn data_finite(qp: &StageQp) -> bool {
-        let fin = |s: &[f64]| s.iter().all(|v| v.is_finite());
-        fin(qp.x0.as_slice())
-            && fin(qp.terminal_q.as_slice())
-            && fin(qp.terminal_qv.as_slice())
-            && qp.cost.iter().all(|c| {
-                fin(c.q.as_slice())
-                    && fin(c.s.as_slice())
-                    && fin(c.r.as_slice())
-                    && fin(c.qv.as_slice())
-                    && fin(c.rv.as_slice())
-            })
-            && qp.dynamics.iter().all(|d| {
-                d.dt.is_finite()
-                    && fin(d.a_om.as_slice())
-                    && fin(d.b_om.as_slice())
-                    && fin(d.c_om.as_slice())
-            })
     }
 }
 
@@ -436,7 +381,7 @@ impl QpSolver for AdmmSolver {
         if sol.stages() != n {
             return finish(report, SolveStatus::NonFinite);
         }
-        if !Self::data_finite(qp) {
+        if !qp.is_finite() {
             return finish(report, SolveStatus::NonFinite);
         }
         if !sol.is_finite() {

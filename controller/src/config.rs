@@ -29,6 +29,8 @@ pub struct MpcConfig {
     pub oscillation_model: OscillationModelConfig,
     /// What the controller does when a solve fails.
     pub fallback: FallbackSettings,
+    /// The real-time QP solver (`alm` by default, or `admm`).
+    pub solver: crate::solver_choice::SolverKind,
 }
 
 impl Default for MpcConfig {
@@ -47,6 +49,7 @@ impl Default for MpcConfig {
             terminal_constraint: TerminalConstraint::Free,
             oscillation_model: OscillationModelConfig::default(),
             fallback: FallbackSettings::default(),
+            solver: crate::solver_choice::SolverKind::default(),
         }
     }
 }

@@ -4,6 +4,7 @@
 //! Never touches a socket or reads a clock: time comes in through [`clock::Clock`].
 
 pub mod admm_solver;
+pub mod alm_solver;
 pub mod clarabel_solver;
 pub mod clock;
 pub mod cms_output_model;
@@ -19,10 +20,12 @@ pub mod riccati;
 pub mod rti;
 pub mod safety_filter;
 pub mod solver;
+pub mod solver_choice;
 pub mod stand_in_model;
 pub mod washout;
 
 pub use admm_solver::{AdmmSettings, AdmmSolver};
+pub use alm_solver::{AlmSettings, AlmSolver};
 pub use clarabel_solver::{ClarabelSettings, ClarabelSolver};
 pub use clock::{Clock, ManualClock};
 pub use config::{ConfigError, MpcConfig};
@@ -30,4 +33,5 @@ pub use output_model::{OutputJacobians, OutputModel};
 pub use rti::{CycleInput, CycleOutput, InputError, Mpmca, PlanSource};
 pub use safety_filter::{AxisSetpoint, SafetyFilter};
 pub use solver::{QpSolver, SolveReport, SolveStatus};
+pub use solver_choice::SolverKind;
 pub use stand_in_model::StandInModel;

@@ -45,13 +45,22 @@ impl StageDynamics {
     /// x⁺ = A x + B u + c.
     #[inline]
     pub fn apply(&self, x: &StateVector, u: &InputVector) -> StateVector {
+        let mut out = self.apply_linear(x, u);
+        let mut o = out.fixed_rows_mut::<N_OM>(IO);
+        o += self.c_om;
+        out
+    }
+
+    /// A x + B u (the affine term left out).
+    #[inline]
+    pub fn apply_linear(&self, x: &StateVector, u: &InputVector) -> StateVector {
         let dt = self.dt;
         let mut out = StateVector::zeros();
         for i in 0..N_AXES {
             out[i] = x[i] + dt * x[IV + i] + 0.5 * dt * dt * u[i];
             out[IV + i] = x[IV + i] + dt * u[i];
         }
-        let o = self.a_om * x + self.b_om * u + self.c_om;
+        let o = self.a_om * x + self.b_om * u;
         out.fixed_rows_mut::<N_OM>(IO).copy_from(&o);
         out
     }
@@ -225,6 +234,68 @@ impl StageQp {
         j + 0.5 * xn.dot(&(self.terminal_q * xn)) + self.terminal_qv.dot(xn)
     }
 
+    /// Whether every number of the problem data that enters a solve is finite (bounds may be
+    /// infinite).
+    pub fn is_finite(&self) -> bool {
+        let fin = |s: &[f64]| s.iter().all(|v| v.is_finite());
+        fin(self.x0.as_slice())
+            && fin(self.terminal_q.as_slice())
+            && fin(self.terminal_qv.as_slice())
+            && self.cost.iter().all(|c| {
+                fin(c.q.as_slice())
+                    && fin(c.s.as_slice())
+                    && fin(c.r.as_slice())
+                    && fin(c.qv.as_slice())
+                    && fin(c.rv.as_slice())
+            })
+            && self.dynamics.iter().all(|d| {
+                d.dt.is_finite()
+                    && fin(d.a_om.as_slice())
+                    && fin(d.b_om.as_slice())
+                    && fin(d.c_om.as_slice())
+            })
+    }
+
+    /// C_x'y of state k: the state-box and braking-row multipliers of `sol` mapped to x_k.
+    pub fn state_constraint_transpose(&self, sol: &QpSolution, k: usize) -> StateVector {
+        let mut v = sol.dual_x[k];
+        for (row, &y) in self.state[k].brake.iter().zip(sol.dual_brake[k].iter()) {
+            if y != 0.0 {
+                v[row.axis] += row.coef_q * y;
+                v[IV + row.axis] += row.coef_v * y;
+            }
+        }
+        v
+    }
+
+    /// Input stationarity of (x, u, multipliers) in `sol`: the largest |∂L/∂u_k| (∞-norm), with
+    /// the dynamics multipliers from the adjoint recursion (which makes the state stationarity
+    /// exact), and its scale, the largest term of the residual (OSQP: max(‖Px‖, ‖A'y‖, ‖q‖)).
+    pub fn stationarity(&self, sol: &QpSolution) -> (f64, f64) {
+        let n = self.stages();
+        let (mut res, mut scale) = (0.0_f64, 0.0_f64);
+        let xn = &sol.x[n];
+        let mut nu =
+            self.terminal_q * xn + self.terminal_qv + self.state_constraint_transpose(sol, n);
+        for k in (0..n).rev() {
+            let c = &self.cost[k];
+            let (x, u) = (&sol.x[k], &sol.u[k]);
+            let grad_u = c.s.tr_mul(x) + c.r * u + c.rv;
+            let cty = sol.dual_u[k];
+            let btnu = self.dynamics[k].bt_mul(&nu);
+            res = res.max((grad_u + cty + btnu).amax());
+            scale = scale.max(grad_u.amax()).max(cty.amax()).max(btnu.amax());
+            if k > 0 {
+                nu = c.q * x
+                    + c.s * u
+                    + c.qv
+                    + self.state_constraint_transpose(sol, k)
+                    + self.dynamics[k].at_mul(&nu);
+            }
+        }
+        (res, scale)
+    }
+
     /// Largest violation of any constraint (bounds, braking rows, dynamics, x_0) at `sol`.
     pub fn max_violation(&self, sol: &QpSolution) -> f64 {
         let mut v: f64 = (sol.x[0] - self.x0).amax();
@@ -303,6 +374,14 @@ impl QpSolution {
         self.dual_u.copy_from_slice(&other.dual_u);
         self.dual_x.copy_from_slice(&other.dual_x);
         self.dual_brake.copy_from_slice(&other.dual_brake);
+    }
+
+    /// Whether every multiplier is finite.
+    pub fn duals_finite(&self) -> bool {
+        let fin = |v: &[f64]| v.iter().all(|e| e.is_finite());
+        self.dual_u.iter().all(|v| fin(v.as_slice()))
+            && self.dual_x.iter().all(|v| fin(v.as_slice()))
+            && self.dual_brake.iter().all(|v| fin(v.as_slice()))
     }
 
     /// Whether every entry is finite.

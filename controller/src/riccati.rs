@@ -52,6 +52,14 @@ pub struct Riccati {
     feedforward: Vec<InputVector>,
 }
 
+/// y += a·x on fixed-length arrays (vectorised by the compiler).
+#[inline(always)]
+fn axpy<const L: usize>(y: &mut [f64; L], a: f64, x: &[f64; L]) {
+    for (yi, xi) in y.iter_mut().zip(x.iter()) {
+        *yi += a * xi;
+    }
+}
+
 fn add_brake_rows(q: &mut StateMatrix, rows: &[BrakeRow; NB], w: &SVector<f64, NB>) {
     for (j, row) in rows.iter().enumerate() {
         let wj = w[j];
@@ -84,74 +92,160 @@ impl Riccati {
 
     /// Backward factorisation of the QP's Hessian plus `shift`.
     pub fn factor(&mut self, qp: &StageQp, shift: &HessianShift) -> Result<(), FactorError> {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+                // SAFETY: the CPU supports the features the function is compiled for.
+                return unsafe { self.factor_avx2_fma(qp, shift) };
+            }
+        }
+        self.factor_portable(qp, shift)
+    }
+
+    /// [`Self::factor`] compiled for AVX2 and FMA (chosen at run time when the CPU has them).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn factor_avx2_fma(
+        &mut self,
+        qp: &StageQp,
+        shift: &HessianShift,
+    ) -> Result<(), FactorError> {
+        self.factor_portable(qp, shift)
+    }
+
+    /// [`Self::factor`] compiled for the baseline target only (no run-time CPU dispatch); the
+    /// same arithmetic. Public so benchmarks can compare the two code paths.
+    #[inline(always)]
+    pub fn factor_portable(
+        &mut self,
+        qp: &StageQp,
+        shift: &HessianShift,
+    ) -> Result<(), FactorError> {
         let n = qp.stages();
         let mut p = qp.terminal_q;
         for i in 0..NX {
             p[(i, i)] += shift.x_diag[n][i];
         }
         add_brake_rows(&mut p, &qp.state[n].brake, &shift.brake_weight[n]);
+        // Column-major scratch (column j of a matrix is a contiguous array), so every product
+        // below is a sequence of fixed-length axpys the compiler vectorises.
+        let mut f = [[0.0; NX]; NX];
+        let mut g = [[0.0; NX]; NU];
+        let mut hxx = [[0.0; NX]; NX];
+        let mut hux_t = [[0.0; NX]; NU];
         for k in (0..n).rev() {
             let dynamics = &qp.dynamics[k];
             let cost = &qp.cost[k];
             let dt = dynamics.dt;
             let h = 0.5 * dt * dt;
-            // F = P A = P T + P[:, o] a_om, with T the double-integrator pattern.
-            let p_o = p.fixed_columns::<N_OM>(IO);
-            let mut f: StateMatrix = p_o * dynamics.a_om;
-            {
-                let p_q = p.fixed_columns::<N_AXES>(0);
-                let p_v = p.fixed_columns::<N_AXES>(IV);
-                let mut f_q = f.fixed_columns_mut::<N_AXES>(0);
-                f_q += p_q;
-                let mut f_v = f.fixed_columns_mut::<N_AXES>(IV);
-                f_v += p_v + p_q * dt;
+            // Rows of the OM blocks as contiguous arrays.
+            let a_om_t: [[f64; NX]; N_OM] =
+                std::array::from_fn(|l| std::array::from_fn(|j| dynamics.a_om[(l, j)]));
+            let b_om_t: [[f64; NU]; N_OM] =
+                std::array::from_fn(|l| std::array::from_fn(|i| dynamics.b_om[(l, i)]));
+            let pc = &p.data.0;
+            // F = P A: column j is P T[:, j] + Σ_l a_om[l, j] P[:, IO + l].
+            for (j, col) in f.iter_mut().enumerate() {
+                if j < IV {
+                    *col = pc[j];
+                } else if j < IO {
+                    for i in 0..NX {
+                        col[i] = pc[j][i] + dt * pc[j - IV][i];
+                    }
+                } else {
+                    *col = [0.0; NX];
+                }
+                for l in 0..N_OM {
+                    axpy(col, a_om_t[l][j], &pc[IO + l]);
+                }
             }
-            // G = P B.
-            let g: StateInputMatrix = p_o * dynamics.b_om
-                + p.fixed_columns::<N_AXES>(0) * h
-                + p.fixed_columns::<N_AXES>(IV) * dt;
-            // H_xx = Q + A'F, A'F = T'F + a_om' F[o, :].
-            let f_o = f.fixed_rows::<N_OM>(IO);
-            let mut hxx: StateMatrix = dynamics.a_om.tr_mul(&f_o);
-            {
-                let f_q = f.fixed_rows::<N_AXES>(0).into_owned();
-                let f_v = f.fixed_rows::<N_AXES>(IV).into_owned();
-                let mut h_q = hxx.fixed_rows_mut::<N_AXES>(0);
-                h_q += f_q;
-                let mut h_v = hxx.fixed_rows_mut::<N_AXES>(IV);
-                h_v += f_v + f_q * dt;
+            // G = P B: column i is h P[:, i] + dt P[:, IV + i] + Σ_l b_om[l, i] P[:, IO + l].
+            for (i, col) in g.iter_mut().enumerate() {
+                for r in 0..NX {
+                    col[r] = h * pc[i][r] + dt * pc[IV + i][r];
+                }
+                for l in 0..N_OM {
+                    axpy(col, b_om_t[l][i], &pc[IO + l]);
+                }
             }
-            hxx += cost.q;
-            // H_ux = S' + B'F, H_uu = R + B'G.
-            let hux: GainMatrix = dynamics.b_om.tr_mul(&f_o)
-                + f.fixed_rows::<N_AXES>(0) * h
-                + f.fixed_rows::<N_AXES>(IV) * dt
-                + cost.s.transpose();
-            let g_o = g.fixed_rows::<N_OM>(IO);
-            let mut huu: InputMatrix = dynamics.b_om.tr_mul(&g_o)
-                + g.fixed_rows::<N_AXES>(0) * h
-                + g.fixed_rows::<N_AXES>(IV) * dt
-                + cost.r;
+            // H_xx = Q + A'F (column c: A' F[:, c]); H_ux = S' + B'F, stored transposed.
+            let qc = &cost.q.data.0;
+            let sc = &cost.s.data.0;
+            for c in 0..NX {
+                let v = &f[c];
+                let col = &mut hxx[c];
+                *col = qc[c];
+                for i in 0..N_AXES {
+                    col[i] += v[i];
+                    col[IV + i] += dt * v[i] + v[IV + i];
+                }
+                for l in 0..N_OM {
+                    axpy(col, v[IO + l], &a_om_t[l]);
+                }
+                let mut bu = [0.0; NU];
+                for i in 0..NU {
+                    bu[i] = sc[i][c] + h * v[i] + dt * v[IV + i];
+                }
+                for l in 0..N_OM {
+                    axpy(&mut bu, v[IO + l], &b_om_t[l]);
+                }
+                for i in 0..NU {
+                    hux_t[i][c] = bu[i];
+                }
+            }
+            // H_uu = R + B'G.
+            let mut huu = cost.r;
             for i in 0..NU {
+                let v = &g[i];
+                let mut bu = [0.0; NU];
+                for r in 0..NU {
+                    bu[r] = h * v[r] + dt * v[IV + r];
+                }
+                for l in 0..N_OM {
+                    axpy(&mut bu, v[IO + l], &b_om_t[l]);
+                }
+                for r in 0..NU {
+                    huu[(r, i)] += bu[r];
+                }
                 huu[(i, i)] += shift.u_diag[k][i];
             }
             let huu = (huu + huu.transpose()) * 0.5;
             let chol = Cholesky::new(huu).ok_or(FactorError { stage: k })?;
+            let hux = GainMatrix::from_fn(|i, c| hux_t[i][c]);
             let gain = -chol.solve(&hux);
             if !gain.iter().all(|v| v.is_finite()) {
                 return Err(FactorError { stage: k });
             }
-            self.p_c[k] = p_o * dynamics.c_om;
+            let mut p_c = [0.0; NX];
+            for l in 0..N_OM {
+                axpy(&mut p_c, dynamics.c_om[l], &pc[IO + l]);
+            }
+            self.p_c[k] = StateVector::from(p_c);
+            if k > 0 {
+                // P_k = H_xx + H_ux'K: column c adds Σ_i K[i, c] H_ux[i, :]'.
+                let gc = &gain.data.0;
+                let pm = &mut p.data.0;
+                for c in 0..NX {
+                    let col = &mut pm[c];
+                    *col = hxx[c];
+                    for i in 0..NU {
+                        axpy(col, gc[c][i], &hux_t[i]);
+                    }
+                }
+                for i in 0..NX {
+                    p[(i, i)] += shift.x_diag[k][i];
+                }
+                add_brake_rows(&mut p, &qp.state[k].brake, &shift.brake_weight[k]);
+                for c in 0..NX {
+                    for r in (c + 1)..NX {
+                        let m = 0.5 * (p[(r, c)] + p[(c, r)]);
+                        p[(r, c)] = m;
+                        p[(c, r)] = m;
+                    }
+                }
+            }
             self.gain[k] = gain;
             self.chol[k] = chol.unpack();
-            if k > 0 {
-                let mut p_new = hxx + hux.tr_mul(&gain);
-                for i in 0..NX {
-                    p_new[(i, i)] += shift.x_diag[k][i];
-                }
-                add_brake_rows(&mut p_new, &qp.state[k].brake, &shift.brake_weight[k]);
-                p = (p_new + p_new.transpose()) * 0.5;
-            }
         }
         Ok(())
     }
@@ -188,6 +282,53 @@ impl Riccati {
             let uk = self.gain[k] * x[k] + self.feedforward[k];
             u[k] = uk;
             x[k + 1] = qp.dynamics[k].apply(&x[k], &uk);
+        }
+    }
+}
+
+impl Riccati {
+    /// Solves the homogeneous part of the factorised problem: x_0 = 0, no affine dynamics term
+    /// and none of the QP's own linear terms, only `lin_x` (k = 0..N) and `lin_u` (k = 0..N−1),
+    /// which must vanish above stage `top`. Writes the minimiser −G·lin, with G the
+    /// dynamics-constrained inverse of the factorised Hessian (a low-rank correction's column).
+    pub fn solve_homogeneous(
+        &mut self,
+        qp: &StageQp,
+        lin_x: &[StateVector],
+        lin_u: &[InputVector],
+        top: usize,
+        x: &mut [StateVector],
+        u: &mut [InputVector],
+    ) {
+        let n = qp.stages();
+        let top = top.min(n);
+        let mut p = if top == n {
+            lin_x[n]
+        } else {
+            StateVector::zeros()
+        };
+        for k in (0..n).rev() {
+            if k > top {
+                self.feedforward[k] = InputVector::zeros();
+                continue;
+            }
+            let dynamics = &qp.dynamics[k];
+            let hu = lin_u[k] + dynamics.bt_mul(&p);
+            let mut d = hu;
+            let l = &self.chol[k];
+            l.solve_lower_triangular_mut(&mut d);
+            l.tr_solve_lower_triangular_mut(&mut d);
+            self.feedforward[k] = -d;
+            if k > 0 {
+                let hx = lin_x[k] + dynamics.at_mul(&p);
+                p = hx + self.gain[k].tr_mul(&hu);
+            }
+        }
+        x[0] = StateVector::zeros();
+        for k in 0..n {
+            let uk = self.gain[k] * x[k] + self.feedforward[k];
+            u[k] = uk;
+            x[k + 1] = qp.dynamics[k].apply_linear(&x[k], &uk);
         }
     }
 }

@@ -350,15 +350,26 @@ impl<M: OutputModel> Mpmca<M> {
             }
         };
         if source != PlanSource::Solved {
-            // Duals of a failed solve are not a useful warm start.
-            for d in self.plan.dual_u.iter_mut() {
-                *d = InputVector::zeros();
-            }
-            for d in self.plan.dual_x.iter_mut() {
-                *d = StateVector::zeros();
-            }
-            for d in self.plan.dual_brake.iter_mut() {
-                *d = nalgebra::SVector::zeros();
+            // The multipliers of an unfinished solve (out of time or iterations) still carry
+            // its active set: the next cycle's warm start keeps them; any others are dropped.
+            let keep = matches!(
+                report.status,
+                SolveStatus::OutOfTime | SolveStatus::IterationLimit
+            ) && self.work.duals_finite();
+            if keep {
+                self.plan.dual_u.copy_from_slice(&self.work.dual_u);
+                self.plan.dual_x.copy_from_slice(&self.work.dual_x);
+                self.plan.dual_brake.copy_from_slice(&self.work.dual_brake);
+            } else {
+                for d in self.plan.dual_u.iter_mut() {
+                    *d = InputVector::zeros();
+                }
+                for d in self.plan.dual_x.iter_mut() {
+                    *d = StateVector::zeros();
+                }
+                for d in self.plan.dual_brake.iter_mut() {
+                    *d = nalgebra::SVector::zeros();
+                }
             }
         }
         // First step through the safety filter.

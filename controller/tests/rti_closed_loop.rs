@@ -8,8 +8,7 @@ use std::time::Duration;
 use controller::config::OscillationModelConfig;
 use controller::dims::*;
 use controller::{
-    AdmmSettings, AdmmSolver, CycleInput, ManualClock, MpcConfig, Mpmca, PlanSource, SafetyFilter,
-    StandInModel,
+    CycleInput, ManualClock, MpcConfig, Mpmca, PlanSource, SafetyFilter, StandInModel,
 };
 
 struct Run {
@@ -25,14 +24,9 @@ fn run(config: MpcConfig, cycles: usize, reference: impl Fn(f64) -> OutputVector
     let dt = config.cycle_time;
     let neutral = common::neutral_axes(&config);
     let safety = SafetyFilter::new(&config.limits);
-    let solver = AdmmSolver::new(AdmmSettings::default(), n);
-    let mut mpmca = Mpmca::new(
-        config,
-        StandInModel::new(neutral),
-        Box::new(solver),
-        neutral,
-    )
-    .unwrap();
+    // The configured real-time solver (the default: augmented Lagrangian / Riccati).
+    let solver = config.solver.build(n);
+    let mut mpmca = Mpmca::new(config, StandInModel::new(neutral), solver, neutral).unwrap();
     let clock = ManualClock::new(Duration::ZERO);
     let (mut q, mut v) = (neutral, AxisVector::zeros());
     let mut pred = vec![OutputVector::zeros(); n];

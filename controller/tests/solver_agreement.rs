@@ -1,10 +1,12 @@
-//! The structured ADMM/Riccati solver against the Clarabel reference on the same QPs.
+//! The structured solvers (ADMM/Riccati and the augmented Lagrangian / semismooth Newton
+//! Riccati solver) against the Clarabel reference on the same QPs.
 
 mod common;
 
 use std::time::Duration;
 
 use controller::admm_solver::{AdmmSettings, AdmmSolver};
+use controller::alm_solver::{AlmSettings, AlmSolver};
 use controller::clarabel_solver::{ClarabelSettings, ClarabelSolver};
 use controller::qp::QpSolution;
 use controller::{ManualClock, QpSolver, SolveStatus};
@@ -52,6 +54,7 @@ fn admm_matches_clarabel_on_random_qps() {
         );
         assert_eq!(rep.status, SolveStatus::Converged);
         assert!(eu < 1e-6 && ex < 1e-6, "seed {seed}: eu {eu:e} ex {ex:e}");
+        alm_agrees(&qp, &reference, &format!("random seed {seed}"));
         assert!(
             active > 0,
             "seed {seed}: no active constraint, the test would be weak"
@@ -132,6 +135,43 @@ fn compare(qp: &controller::qp::StageQp, label: &str) {
     );
     assert_eq!(rep.status, SolveStatus::Converged, "{label}: admm");
     assert!(eu < 1e-6 && ex < 1e-6, "{label}: eu {eu:e} ex {ex:e}");
+    alm_agrees(qp, &reference, label);
+}
+
+/// The augmented Lagrangian solver, cold and warm started from the reference's duals, agrees
+/// with the Clarabel solution `reference` to 1e-6 relative (the criterion) and reports
+/// a stationarity residual near zero.
+fn alm_agrees(qp: &controller::qp::StageQp, reference: &QpSolution, label: &str) {
+    let clock = ManualClock::new(Duration::ZERO);
+    let n = qp.stages();
+    let mut solver = AlmSolver::new(AlmSettings::precise(), n);
+    let mut sol = QpSolution::zeros(n);
+    let rep = solver.solve(qp, &mut sol, &clock, None);
+    let (eu, ex) = common::relative_errors(&sol, reference);
+    println!(
+        "{label}: alm {:?} newton {} fact {} | eu {eu:.2e} ex {ex:.2e} viol {:.2e} dual {:.2e}",
+        rep.status,
+        rep.iterations,
+        rep.factorisations,
+        qp.max_violation(&sol),
+        rep.dual_residual
+    );
+    assert_eq!(rep.status, SolveStatus::Converged, "{label}: alm");
+    assert!(eu < 1e-6 && ex < 1e-6, "{label}: alm eu {eu:e} ex {ex:e}");
+    assert!(qp.max_violation(&sol) < 1e-9, "{label}: alm violation");
+    // Warm start from the solution itself: one factorisation, one Newton step.
+    let mut warm = sol.clone();
+    let rep = solver.solve(qp, &mut warm, &clock, None);
+    assert_eq!(rep.status, SolveStatus::Converged, "{label}: alm warm");
+    assert_eq!(
+        rep.factorisations, 1,
+        "{label}: alm warm start refactorised"
+    );
+    let (eu, ex) = common::relative_errors(&warm, reference);
+    assert!(
+        eu < 1e-6 && ex < 1e-6,
+        "{label}: alm warm eu {eu:e} ex {ex:e}"
+    );
 }
 
 #[test]

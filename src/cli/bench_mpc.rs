@@ -11,8 +11,8 @@ use controller::dims::{AxisVector, OutputVector, N_AXES};
 use controller::qp::QpSolution;
 use controller::riccati::{HessianShift, Riccati};
 use controller::{
-    AdmmSettings, AdmmSolver, ClarabelSolver, Clock, CycleInput, MpcConfig, Mpmca, QpSolver,
-    StandInModel,
+    AdmmSettings, AdmmSolver, AlmSettings, AlmSolver, ClarabelSolver, Clock, CycleInput, MpcConfig,
+    Mpmca, QpSolver, StandInModel,
 };
 use serde::Serialize;
 
@@ -39,9 +39,15 @@ pub struct Args {
     /// Terminal constraint: `free` (the default, as in the paper) or `rest` (q̇_N = 0).
     #[arg(long, default_value = "free")]
     pub terminal: String,
-    /// ADMM iteration limit per cycle.
-    #[arg(long, default_value_t = AdmmSettings::default().max_iterations)]
-    pub max_iterations: usize,
+    /// ALM initial penalty scale (default: the solver's).
+    #[arg(long)]
+    pub penalty: Option<f64>,
+    /// Real-time solver: `alm` (augmented Lagrangian, semismooth Newton on Riccati) or `admm`.
+    #[arg(long, default_value = "alm")]
+    pub solver: String,
+    /// Iteration limit per cycle (ALM: Newton steps; ADMM: iterations; default: the solver's).
+    #[arg(long)]
+    pub max_iterations: Option<usize>,
     /// ADMM initial penalty ρ.
     #[arg(long, default_value_t = AdmmSettings::default().rho)]
     pub rho: f64,
@@ -113,6 +119,8 @@ struct Summary {
     solve_time: Percentiles,
     iterations_p50: usize,
     iterations_max: usize,
+    factorisations_p50: usize,
+    factorisations_max: usize,
     statuses: BTreeMap<String, usize>,
     sources: BTreeMap<String, usize>,
     filtered_setpoints: usize,
@@ -153,15 +161,35 @@ fn run_with<M: controller::OutputModel>(
 ) -> anyhow::Result<()> {
     let n = args.n;
     let dt = config.cycle_time;
-    let settings = AdmmSettings {
-        max_iterations: args.max_iterations,
-        rho: args.rho,
-        eps_rel: args.eps_rel,
-        screen_fraction: args.screen_fraction,
-        ..AdmmSettings::default()
+    let solver: Box<dyn QpSolver + Send> = match args.solver.as_str() {
+        "alm" => {
+            let d = AlmSettings::default();
+            Box::new(AlmSolver::new(
+                AlmSettings {
+                    max_iterations: args.max_iterations.unwrap_or(d.max_iterations),
+                    penalty: args.penalty.unwrap_or(d.penalty),
+                    ..d
+                },
+                n,
+            ))
+        }
+        "admm" => {
+            let d = AdmmSettings::default();
+            Box::new(AdmmSolver::new(
+                AdmmSettings {
+                    max_iterations: args.max_iterations.unwrap_or(d.max_iterations),
+                    rho: args.rho,
+                    eps_rel: args.eps_rel,
+                    screen_fraction: args.screen_fraction,
+                    ..d
+                },
+                n,
+            ))
+        }
+        other => anyhow::bail!("--solver: expected `alm` or `admm`, got `{other}`"),
     };
-    let solver = AdmmSolver::new(settings, n);
-    let mut mpmca = Mpmca::new(config, model, Box::new(solver), neutral)?;
+    let solver_name = solver.name();
+    let mut mpmca = Mpmca::new(config, model, solver, neutral)?;
     let clock = WallClock(Instant::now());
     let budget = Some(Duration::from_secs_f64(args.budget_ms * 1e-3));
     let mut prediction = vec![OutputVector::zeros(); n];
@@ -169,6 +197,7 @@ fn run_with<M: controller::OutputModel>(
     let mut cycle_times = Vec::with_capacity(args.cycles);
     let mut solve_times = Vec::with_capacity(args.cycles);
     let mut iterations = Vec::with_capacity(args.cycles);
+    let mut factorisations = Vec::with_capacity(args.cycles);
     let mut statuses = BTreeMap::new();
     let mut sources = BTreeMap::new();
     let mut filtered = 0;
@@ -193,6 +222,7 @@ fn run_with<M: controller::OutputModel>(
         cycle_times.push(out.cycle_time.as_secs_f64());
         solve_times.push(out.report.solve_time.as_secs_f64());
         iterations.push(out.report.iterations);
+        factorisations.push(out.report.factorisations);
         *statuses
             .entry(format!("{:?}", out.report.status))
             .or_insert(0) += 1;
@@ -246,6 +276,7 @@ fn run_with<M: controller::OutputModel>(
         }
     }
     iterations.sort_unstable();
+    factorisations.sort_unstable();
     let tracking_rms_om = err2.map(|e| (e / args.cycles as f64).sqrt());
     let clarabel_qps = clarabel_times.len();
     let clarabel_time = (clarabel_qps > 0).then(|| percentiles(&mut clarabel_times));
@@ -254,11 +285,13 @@ fn run_with<M: controller::OutputModel>(
         riccati_factorisation: percentiles(&mut factor_times),
         horizon_steps: n,
         cycles: args.cycles,
-        solver: "admm-riccati",
+        solver: solver_name,
         cycle_time: percentiles(&mut cycle_times),
         solve_time: percentiles(&mut solve_times),
         iterations_p50: iterations[iterations.len() / 2],
         iterations_max: *iterations.last().unwrap_or(&0),
+        factorisations_p50: factorisations[factorisations.len() / 2],
+        factorisations_max: *factorisations.last().unwrap_or(&0),
         statuses,
         sources,
         filtered_setpoints: filtered,
@@ -288,8 +321,11 @@ fn run_with<M: controller::OutputModel>(
         println!("  cycle time  {}", p(&summary.cycle_time));
         println!("  solve time  {}", p(&summary.solve_time));
         println!(
-            "  iterations  p50 {}  max {}",
-            summary.iterations_p50, summary.iterations_max
+            "  iterations  p50 {}  max {}   factorisations p50 {}  max {}",
+            summary.iterations_p50,
+            summary.iterations_max,
+            summary.factorisations_p50,
+            summary.factorisations_max
         );
         println!(
             "  one Riccati factorisation (N = {n}) {}",

@@ -1,0 +1,106 @@
+//! Benchmarks of the real-time QP path at the paper configuration (Table 1: N = 409 at 12 ms):
+//! one structured Riccati factorisation (run-time dispatched and portable code paths side by
+//! side), one Riccati solve, and the augmented Lagrangian solver on a QP recorded from the
+//! closed loop, warm started from its own solution (the per-cycle floor: one factorisation and
+//! one Newton step) and cold started. Run: `cargo bench -p controller --bench qp_solve`.
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use controller::dims::*;
+use controller::qp::{QpSolution, StageQp};
+use controller::riccati::{HessianShift, Riccati};
+use controller::{
+    AlmSettings, AlmSolver, CycleInput, ManualClock, MpcConfig, Mpmca, QpSolver, StandInModel,
+};
+use criterion::{criterion_group, criterion_main, Criterion};
+
+/// A QP of the closed loop after 2 s of a moderate multi-axis reference, with the solution the
+/// controller found for it.
+fn recorded_qp() -> (StageQp, QpSolution) {
+    let config = MpcConfig::default();
+    let n = config.horizon_steps;
+    let dt = config.cycle_time;
+    let neutral = AxisVector::from_column_slice(&config.neutral[..N_AXES]);
+    let solver = AlmSolver::new(AlmSettings::default(), n);
+    let mut mpmca = Mpmca::new(
+        config,
+        StandInModel::new(neutral),
+        Box::new(solver),
+        neutral,
+    )
+    .unwrap();
+    let clock = ManualClock::new(Duration::ZERO);
+    let (mut q, mut v) = (neutral, AxisVector::zeros());
+    let mut pred = vec![OutputVector::zeros(); n];
+    for cycle in 0..170 {
+        let t = cycle as f64 * dt;
+        for (k, p) in pred.iter_mut().enumerate() {
+            let tk = t + k as f64 * dt;
+            *p = OutputVector::new(
+                1.5 * (1.1 * tk).sin(),
+                2.0 * (0.6 * tk).cos(),
+                9.81 + 1.0 * (0.8 * tk).sin(),
+                0.1 * (0.9 * tk).sin(),
+                0.1 * (0.5 * tk).sin(),
+                0.2 * (0.3 * tk).sin(),
+            );
+        }
+        let input = CycleInput {
+            position: q,
+            velocity: v,
+            reference: pred[0],
+            reference_prediction: &pred,
+        };
+        let out = mpmca.step(&input, &clock, None).unwrap();
+        q = AxisVector::from(out.setpoint.position);
+        v = AxisVector::from(out.setpoint.velocity);
+    }
+    let qp = mpmca.last_qp().clone();
+    let mut sol = QpSolution::zeros(n);
+    let mut solver = AlmSolver::new(AlmSettings::precise(), n);
+    solver.solve(&qp, &mut sol, &clock, None);
+    (qp, sol)
+}
+
+fn bench(c: &mut Criterion) {
+    let (qp, solution) = recorded_qp();
+    let n = qp.stages();
+    let shift = HessianShift::zeros(n);
+    let mut riccati = Riccati::new(n);
+    let mut group = c.benchmark_group("qp_solve");
+    group.sample_size(30);
+    group.bench_function("riccati_factor_409", |b| {
+        b.iter(|| riccati.factor(black_box(&qp), &shift).unwrap())
+    });
+    group.bench_function("riccati_factor_409_portable", |b| {
+        b.iter(|| riccati.factor_portable(black_box(&qp), &shift).unwrap())
+    });
+    let lin_x = vec![StateVector::zeros(); n + 1];
+    let lin_u = vec![InputVector::zeros(); n];
+    let mut x = vec![StateVector::zeros(); n + 1];
+    let mut u = vec![InputVector::zeros(); n];
+    riccati.factor(&qp, &shift).unwrap();
+    group.bench_function("riccati_solve_409", |b| {
+        b.iter(|| riccati.solve(black_box(&qp), &lin_x, &lin_u, &mut x, &mut u))
+    });
+    let clock = ManualClock::new(Duration::ZERO);
+    let mut alm = AlmSolver::new(AlmSettings::default(), n);
+    let mut sol = solution.clone();
+    group.bench_function("alm_warm_409", |b| {
+        b.iter(|| {
+            sol.copy_from(&solution);
+            alm.solve(black_box(&qp), &mut sol, &clock, None)
+        })
+    });
+    group.bench_function("alm_cold_409", |b| {
+        b.iter(|| {
+            let mut cold = QpSolution::zeros(n);
+            alm.solve(black_box(&qp), &mut cold, &clock, None)
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

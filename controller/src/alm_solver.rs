@@ -1,0 +1,845 @@
+//! The real-time QP solver: an augmented Lagrangian method whose subproblems are minimised
+//! exactly by a semismooth Newton method with an exact line search (the scheme of QPALM,
+//! specialised to the stage-wise structure). Each Newton step is one Riccati solve of the LQ
+//! problem in which the rows that are currently "active" carry their penalty as a Hessian shift
+//! (diagonal on x and u, rank one on the braking rows, see [`HessianShift`]); the dynamics hold
+//! exactly at every iterate. When the active set or a penalty changes, the Newton step comes
+//! from the existing factorisation plus a low-rank (Woodbury) correction: each changed row j
+//! costs one homogeneous Riccati solve w_j = −G c_j (G the dynamics-constrained inverse of the
+//! factorised Hessian) and the step a small dense system; the Hessian is factorised again only
+//! when more than [`MAX_CORRECTIONS`] rows differ. A warm start costs one factorisation.
+//!
+//! Constraint rows c_i'w ∈ [l_i, h_i] (input box, state box, braking rows) with multipliers λ_i
+//! and penalties μ_i. The augmented Lagrangian subproblem of outer iteration j,
+//! φ(w) = f(w) + Σ_i (μ_i/2)·dist²(c_i'w + λ_i/μ_i, [l_i, h_i])  s.t. dynamics,
+//! is convex and piecewise quadratic; Newton's method with the exact line search minimises it in
+//! finitely many steps. The multiplier update λ_i ← μ_i·(v_i − Π(v_i)), v_i = c_i'w + λ_i/μ_i,
+//! keeps stationarity exact, so convergence is judged on the primal residual
+//! max_i |c_i'w − Π(v_i)| = max_i |Δλ_i|/μ_i, which also bounds every row's violation.
+//! Multipliers follow the sign convention of [`QpSolution`] (λ > 0 at an upper bound).
+
+use std::time::Duration;
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::clock::Clock;
+use crate::dims::*;
+use crate::qp::{QpSolution, StageQp};
+use crate::riccati::{HessianShift, Riccati};
+use crate::solver::{QpSolver, SolveReport, SolveStatus};
+
+/// Settings of the augmented Lagrangian / semismooth Newton solver.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AlmSettings {
+    /// Initial penalty scale: row i's penalty is μ_i = `penalty`·weight_i (weight 1/half-width²
+    /// of a two-sided box, 1 for one-sided rows).
+    pub penalty: f64,
+    /// Upper bound of a row's penalty scale.
+    pub penalty_max: f64,
+    /// Factor by which the penalty of a row grows when its residual fell by less than
+    /// `residual_decrease` in an outer iteration (QPALM's rule).
+    pub penalty_growth: f64,
+    /// See `penalty_growth`.
+    pub residual_decrease: f64,
+    /// Tolerance on the primal residual (constraint units: m, rad, per s, per s², unit-norm
+    /// braking rows).
+    pub eps_abs: f64,
+    /// Tolerance on the stationarity residual relative to its scale (see
+    /// [`StageQp::stationarity`]); checked at convergence, it catches the rounding of the
+    /// low-rank corrections (a fresh factorisation then finishes the solve).
+    pub eps_dual_rel: f64,
+    /// Limit on Newton steps (Riccati solves) per QP.
+    pub max_iterations: usize,
+    /// Limit on outer (multiplier) iterations per QP.
+    pub max_outer_iterations: usize,
+    /// Newton steps with a low-rank correction in one subproblem before the Hessian is
+    /// factorised again.
+    pub max_corrected_steps: usize,
+}
+
+impl Default for AlmSettings {
+    fn default() -> Self {
+        Self {
+            penalty: 1e2,
+            penalty_max: 1e8,
+            penalty_growth: 10.0,
+            residual_decrease: 0.25,
+            eps_abs: 1e-6,
+            eps_dual_rel: 1e-6,
+            max_iterations: 60,
+            max_outer_iterations: 30,
+            max_corrected_steps: 4,
+        }
+    }
+}
+
+impl AlmSettings {
+    /// Tight settings for accuracy comparisons (tests against the reference solver).
+    pub fn precise() -> Self {
+        Self {
+            eps_abs: 1e-11,
+            eps_dual_rel: 1e-11,
+            max_iterations: 2000,
+            max_outer_iterations: 500,
+            ..Self::default()
+        }
+    }
+}
+
+/// Most rows by which the current model may differ from the factorised one (the rank of the
+/// Woodbury correction) before the Hessian is factorised again.
+pub const MAX_CORRECTIONS: usize = 12;
+
+/// Which constraint a row is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum RowKind {
+    /// Input i of stage k.
+    Input,
+    /// State component i of stage k.
+    State,
+    /// Braking row i of stage k.
+    Brake,
+}
+
+/// One constraint row with a finite bound: `lo ≤ c'w ≤ hi`.
+#[derive(Clone, Copy, Debug)]
+struct Row {
+    kind: RowKind,
+    stage: usize,
+    index: usize,
+    lo: f64,
+    hi: f64,
+    /// Penalty μ_i.
+    mu: f64,
+}
+
+/// Relative penalty weight of a row with bounds [lo, hi] (an equilibration of the rows): the
+/// inverse square of a two-sided box's half-width, 1 for one-sided rows.
+fn row_weight(lo: f64, hi: f64) -> f64 {
+    if lo.is_finite() && hi.is_finite() {
+        let half = 0.5 * (hi - lo);
+        if half > 1e-9 {
+            1.0 / (half * half)
+        } else {
+            1e3
+        }
+    } else {
+        1.0
+    }
+}
+
+/// −1 below the lower bound, +1 above the upper bound, 0 inside.
+#[inline]
+fn side(v: f64, lo: f64, hi: f64) -> i8 {
+    if v > hi {
+        1
+    } else if v < lo {
+        -1
+    } else {
+        0
+    }
+}
+
+/// The augmented Lagrangian / semismooth Newton solver. Its storage is sized for the last
+/// problem it saw; a problem with the same number of stages and rows allocates nothing.
+#[derive(Clone, Debug)]
+pub struct AlmSolver {
+    settings: AlmSettings,
+    riccati: Riccati,
+    shift: HessianShift,
+    rows: Vec<Row>,
+    lambda: Vec<f64>,
+    /// c_i'w at the current iterate.
+    cw: Vec<f64>,
+    /// c_i'w at the Newton point.
+    cw_newton: Vec<f64>,
+    /// Active pattern of the current factorisation, and at the current iterate.
+    active_factored: Vec<i8>,
+    active: Vec<i8>,
+    /// Penalties of the rows at the current factorisation.
+    mu_factored: Vec<f64>,
+    /// Rows whose Hessian term differs from the factorisation's, with the difference σ_j.
+    changed: Vec<(usize, f64)>,
+    /// Correction columns w_j = −G c_j for rows j (`column_rows`), valid for the current
+    /// factorisation.
+    column_rows: Vec<usize>,
+    column_x: Vec<Vec<StateVector>>,
+    column_u: Vec<Vec<InputVector>>,
+    /// Last outer iteration's residual per row (for the penalty update).
+    residual_prev: Vec<f64>,
+    lin_x: Vec<StateVector>,
+    lin_u: Vec<InputVector>,
+    xt: Vec<StateVector>,
+    ut: Vec<InputVector>,
+    /// Rows of the current line search: (v₀, s, lo, hi, μ).
+    line_rows: Vec<[f64; 5]>,
+    /// Wall time of the last factorisation (to decide whether another fits the budget).
+    factor_time: Duration,
+}
+
+impl AlmSolver {
+    /// A solver with `settings`, storage for `n` stages.
+    pub fn new(settings: AlmSettings, n: usize) -> Self {
+        let mut s = Self {
+            settings,
+            riccati: Riccati::new(n),
+            shift: HessianShift::zeros(n),
+            rows: Vec::new(),
+            lambda: Vec::new(),
+            cw: Vec::new(),
+            cw_newton: Vec::new(),
+            active_factored: Vec::new(),
+            active: Vec::new(),
+            mu_factored: Vec::new(),
+            changed: Vec::with_capacity(MAX_CORRECTIONS + 1),
+            column_rows: Vec::with_capacity(MAX_CORRECTIONS),
+            column_x: Vec::new(),
+            column_u: Vec::new(),
+            residual_prev: Vec::new(),
+            lin_x: Vec::new(),
+            lin_u: Vec::new(),
+            xt: Vec::new(),
+            ut: Vec::new(),
+            line_rows: Vec::new(),
+            factor_time: Duration::ZERO,
+        };
+        s.resize(n);
+        s
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &AlmSettings {
+        &self.settings
+    }
+
+    fn resize(&mut self, n: usize) {
+        if self.riccati.stages() == n && self.lin_u.len() == n {
+            return;
+        }
+        self.riccati = Riccati::new(n);
+        self.shift = HessianShift::zeros(n);
+        self.lin_x = vec![StateVector::zeros(); n + 1];
+        self.lin_u = vec![InputVector::zeros(); n];
+        self.xt = vec![StateVector::zeros(); n + 1];
+        self.ut = vec![InputVector::zeros(); n];
+        self.column_x = vec![vec![StateVector::zeros(); n + 1]; MAX_CORRECTIONS];
+        self.column_u = vec![vec![InputVector::zeros(); n]; MAX_CORRECTIONS];
+    }
+
+    /// Collects the rows with a finite bound and their warm-start multipliers; false if a bound
+    /// pair is inverted (an empty box: infeasible).
+    fn collect_rows(&mut self, qp: &StageQp, sol: &QpSolution) -> bool {
+        let n = qp.stages();
+        let mu0 = self.settings.penalty;
+        self.rows.clear();
+        self.lambda.clear();
+        let mut ok = true;
+        let mut push = |rows: &mut Vec<Row>, lambda: &mut Vec<f64>, row: Row, y: f64| {
+            ok &= row.lo <= row.hi;
+            if row.lo.is_finite() || row.hi.is_finite() {
+                rows.push(row);
+                lambda.push(if y.is_finite() { y } else { 0.0 });
+            }
+        };
+        for k in 0..n {
+            for i in 0..NU {
+                let (lo, hi) = (qp.u_lo[k][i], qp.u_hi[k][i]);
+                let row = Row {
+                    kind: RowKind::Input,
+                    stage: k,
+                    index: i,
+                    lo,
+                    hi,
+                    mu: mu0 * row_weight(lo, hi),
+                };
+                push(&mut self.rows, &mut self.lambda, row, sol.dual_u[k][i]);
+            }
+        }
+        for k in 1..=n {
+            let s = &qp.state[k];
+            for i in 0..NX {
+                let (lo, hi) = (s.lo[i], s.hi[i]);
+                let row = Row {
+                    kind: RowKind::State,
+                    stage: k,
+                    index: i,
+                    lo,
+                    hi,
+                    mu: mu0 * row_weight(lo, hi),
+                };
+                push(&mut self.rows, &mut self.lambda, row, sol.dual_x[k][i]);
+            }
+            for (j, b) in s.brake.iter().enumerate() {
+                let row = Row {
+                    kind: RowKind::Brake,
+                    stage: k,
+                    index: j,
+                    lo: f64::NEG_INFINITY,
+                    hi: b.upper,
+                    mu: mu0,
+                };
+                push(&mut self.rows, &mut self.lambda, row, sol.dual_brake[k][j]);
+            }
+        }
+        let m = self.rows.len();
+        self.cw.resize(m, 0.0);
+        self.cw_newton.resize(m, 0.0);
+        self.active.resize(m, 0);
+        self.active_factored.clear();
+        self.active_factored.resize(m, 0);
+        self.mu_factored.clear();
+        self.mu_factored.resize(m, 0.0);
+        self.column_rows.clear();
+        self.residual_prev.clear();
+        self.residual_prev.resize(m, f64::INFINITY);
+        ok
+    }
+
+    /// c'w of every row at (x, u).
+    fn eval_rows(
+        qp: &StageQp,
+        rows: &[Row],
+        x: &[StateVector],
+        u: &[InputVector],
+        out: &mut [f64],
+    ) {
+        for (row, o) in rows.iter().zip(out.iter_mut()) {
+            *o = Self::row_value(qp, row, x, u);
+        }
+    }
+
+    /// The active pattern at c'w = `cw` for the current multipliers.
+    fn pattern(&mut self) {
+        for (((a, row), &c), &l) in self
+            .active
+            .iter_mut()
+            .zip(&self.rows)
+            .zip(&self.cw)
+            .zip(&self.lambda)
+        {
+            *a = side(c + l / row.mu, row.lo, row.hi);
+        }
+    }
+
+    /// Hessian shifts of the active rows.
+    fn set_shift(&mut self) {
+        for v in self.shift.x_diag.iter_mut() {
+            *v = StateVector::zeros();
+        }
+        for v in self.shift.u_diag.iter_mut() {
+            *v = InputVector::zeros();
+        }
+        for v in self.shift.brake_weight.iter_mut() {
+            *v = nalgebra::SVector::zeros();
+        }
+        for (row, &a) in self.rows.iter().zip(&self.active) {
+            if a == 0 {
+                continue;
+            }
+            match row.kind {
+                RowKind::Input => self.shift.u_diag[row.stage][row.index] += row.mu,
+                RowKind::State => self.shift.x_diag[row.stage][row.index] += row.mu,
+                RowKind::Brake => self.shift.brake_weight[row.stage][row.index] += row.mu,
+            }
+        }
+    }
+
+    /// Linear terms (λ_i − μ_i·bound_i)·c_i of the active rows.
+    fn set_linear_terms(&mut self, qp: &StageQp) {
+        for v in self.lin_x.iter_mut() {
+            *v = StateVector::zeros();
+        }
+        for v in self.lin_u.iter_mut() {
+            *v = InputVector::zeros();
+        }
+        for ((row, &a), &l) in self.rows.iter().zip(&self.active).zip(&self.lambda) {
+            let bound = match a {
+                1 => row.hi,
+                -1 => row.lo,
+                _ => continue,
+            };
+            Self::add_row_to(
+                qp,
+                row,
+                l - row.mu * bound,
+                &mut self.lin_x,
+                &mut self.lin_u,
+            );
+        }
+    }
+
+    /// d'H_f d of the cost's Hessian for the step d = (xt − x, ut − u) (d_x0 = 0).
+    fn curvature(&self, qp: &StageQp, sol: &QpSolution) -> f64 {
+        let n = qp.stages();
+        let mut c = 0.0;
+        for k in 0..n {
+            let cost = &qp.cost[k];
+            let du = self.ut[k] - sol.u[k];
+            c += du.dot(&(cost.r * du));
+            if k > 0 {
+                let dx = self.xt[k] - sol.x[k];
+                c += dx.dot(&(cost.q * dx)) + 2.0 * dx.dot(&(cost.s * du));
+            }
+        }
+        let dx = self.xt[n] - sol.x[n];
+        c + dx.dot(&(qp.terminal_q * dx))
+    }
+
+    /// Collects the rows that can contribute to φ' for τ ∈ [0, τ_max] (those outside their box
+    /// at either end: each row's value is linear in τ and the box convex) as (v₀, s, lo, hi, μ).
+    fn collect_line_rows(&mut self, tau_max: f64) {
+        self.line_rows.clear();
+        for (((row, &c), &cn), &l) in self
+            .rows
+            .iter()
+            .zip(&self.cw)
+            .zip(&self.cw_newton)
+            .zip(&self.lambda)
+        {
+            let s = cn - c;
+            let v0 = c + l / row.mu;
+            let v1 = v0 + tau_max * s;
+            let inside = |v: f64| v >= row.lo && v <= row.hi;
+            if !(inside(v0) && inside(v1)) {
+                self.line_rows.push([v0, s, row.lo, row.hi, row.mu]);
+            }
+        }
+    }
+
+    /// φ'(τ) along the step from the current iterate to the Newton point, and its slope, where
+    /// `g0` is f's directional derivative and `curv` its curvature along the step (rows from
+    /// [`Self::collect_line_rows`]).
+    fn derivative(&self, tau: f64, g0: f64, curv: f64) -> (f64, f64) {
+        let (mut g, mut slope) = (g0 + tau * curv, curv);
+        for &[v0, s, lo, hi, mu] in &self.line_rows {
+            let v = v0 + tau * s;
+            let e = v - v.clamp(lo, hi);
+            if e != 0.0 {
+                g += mu * s * e;
+                slope += mu * s * s;
+            }
+        }
+        (g, slope)
+    }
+
+    /// The exact minimiser τ* > 0 of the piecewise quadratic φ along the step: the root of the
+    /// nondecreasing piecewise linear φ'. Returns None when the step is no descent direction.
+    fn line_search(&mut self, g0: f64, curv: f64) -> Option<f64> {
+        let mut tau_max = 4.0;
+        self.collect_line_rows(tau_max);
+        let (g_start, _) = self.derivative(0.0, g0, curv);
+        if g_start >= 0.0 {
+            return None;
+        }
+        let tol = 1e-12 * g_start.abs();
+        let (mut lo, mut hi) = (0.0_f64, f64::INFINITY);
+        let mut tau = 1.0;
+        for _ in 0..100 {
+            if tau > tau_max {
+                tau_max = 2.0 * tau;
+                self.collect_line_rows(tau_max);
+            }
+            let (g, slope) = self.derivative(tau, g0, curv);
+            if g.abs() <= tol {
+                return Some(tau);
+            }
+            if g > 0.0 {
+                hi = tau;
+            } else {
+                lo = tau;
+            }
+            let newton = if slope > 0.0 {
+                tau - g / slope
+            } else {
+                f64::NAN
+            };
+            tau = if newton > lo && newton < hi {
+                newton
+            } else if hi.is_finite() {
+                0.5 * (lo + hi)
+            } else {
+                2.0 * tau.max(lo)
+            };
+        }
+        Some(tau)
+    }
+
+    /// The value of row `row` at (x, u).
+    #[inline]
+    fn row_value(qp: &StageQp, row: &Row, x: &[StateVector], u: &[InputVector]) -> f64 {
+        match row.kind {
+            RowKind::Input => u[row.stage][row.index],
+            RowKind::State => x[row.stage][row.index],
+            RowKind::Brake => qp.state[row.stage].brake[row.index].eval(&x[row.stage]),
+        }
+    }
+
+    /// Adds `scale`·c_j of row `j` to the linear terms (lin_x, lin_u).
+    fn add_row_to(
+        qp: &StageQp,
+        row: &Row,
+        scale: f64,
+        lin_x: &mut [StateVector],
+        lin_u: &mut [InputVector],
+    ) {
+        match row.kind {
+            RowKind::Input => lin_u[row.stage][row.index] += scale,
+            RowKind::State => lin_x[row.stage][row.index] += scale,
+            RowKind::Brake => {
+                let b = &qp.state[row.stage].brake[row.index];
+                lin_x[row.stage][b.axis] += scale * b.coef_q;
+                lin_x[row.stage][IV + b.axis] += scale * b.coef_v;
+            }
+        }
+    }
+
+    /// The rows whose Hessian term in the current model (pattern and penalties) differs from the
+    /// factorised one; false if there are more than [`MAX_CORRECTIONS`].
+    fn find_changed(&mut self) -> bool {
+        self.changed.clear();
+        for (j, ((row, &a), (&af, &muf))) in self
+            .rows
+            .iter()
+            .zip(&self.active)
+            .zip(self.active_factored.iter().zip(&self.mu_factored))
+            .enumerate()
+        {
+            let now = if a != 0 { row.mu } else { 0.0 };
+            let then = if af != 0 { muf } else { 0.0 };
+            if now != then {
+                if self.changed.len() == MAX_CORRECTIONS {
+                    return false;
+                }
+                self.changed.push((j, now - then));
+            }
+        }
+        true
+    }
+
+    /// Factorises the Hessian of the current model; drops the correction columns.
+    fn refactor(&mut self, qp: &StageQp) -> bool {
+        self.set_shift();
+        if self.riccati.factor(qp, &self.shift).is_err() {
+            return false;
+        }
+        self.active_factored.copy_from_slice(&self.active);
+        for (m, row) in self.mu_factored.iter_mut().zip(&self.rows) {
+            *m = row.mu;
+        }
+        self.column_rows.clear();
+        self.changed.clear();
+        true
+    }
+
+    /// Drops the columns of rows that no longer differ from the factorisation (keeps the
+    /// storage: column vectors are swapped, not freed).
+    fn drop_unused_columns(&mut self) {
+        let mut keep = 0;
+        for slot in 0..self.column_rows.len() {
+            let j = self.column_rows[slot];
+            if self.changed.iter().any(|&(c, _)| c == j) {
+                self.column_rows.swap(keep, slot);
+                self.column_x.swap(keep, slot);
+                self.column_u.swap(keep, slot);
+                keep += 1;
+            }
+        }
+        self.column_rows.truncate(keep);
+    }
+
+    /// Ensures a correction column for every changed row (one homogeneous solve each).
+    fn ensure_columns(&mut self, qp: &StageQp) {
+        for c in 0..self.changed.len() {
+            let j = self.changed[c].0;
+            if self.column_rows.contains(&j) {
+                continue;
+            }
+            if self.column_rows.len() == MAX_CORRECTIONS {
+                self.drop_unused_columns();
+            }
+            let slot = self.column_rows.len();
+            let row = self.rows[j];
+            // lin_x / lin_u are scratch here (zero outside the row's entries).
+            for v in self.lin_x.iter_mut() {
+                *v = StateVector::zeros();
+            }
+            for v in self.lin_u.iter_mut() {
+                *v = InputVector::zeros();
+            }
+            Self::add_row_to(qp, &row, 1.0, &mut self.lin_x, &mut self.lin_u);
+            self.riccati.solve_homogeneous(
+                qp,
+                &self.lin_x,
+                &self.lin_u,
+                row.stage,
+                &mut self.column_x[slot],
+                &mut self.column_u[slot],
+            );
+            self.column_rows.push(j);
+        }
+    }
+
+    /// Corrects the Newton point of the factorised model (in xt, ut) to the current model's:
+    /// with H = H_f + Σ_j σ_j c_j c_j', w = a + Σ_j σ_j t_j w_j where (I − EΣ)t = C'a and
+    /// E_ij = c_i'w_j. Returns false if the small system is singular.
+    fn apply_correction(&mut self, qp: &StageQp) -> bool {
+        let r = self.changed.len();
+        if r == 0 {
+            return true;
+        }
+        let mut m = SMatrix::<f64, MAX_CORRECTIONS, MAX_CORRECTIONS>::identity();
+        let mut rhs = SVector::<f64, MAX_CORRECTIONS>::zeros();
+        let slot_of = |j: usize, rows: &[usize]| rows.iter().position(|&x| x == j);
+        for (a, &(i, _)) in self.changed.iter().enumerate() {
+            let row_i = &self.rows[i];
+            rhs[a] = Self::row_value(qp, row_i, &self.xt, &self.ut);
+            for (b, &(j, sigma)) in self.changed.iter().enumerate() {
+                let Some(slot) = slot_of(j, &self.column_rows) else {
+                    return false;
+                };
+                let e = Self::row_value(qp, row_i, &self.column_x[slot], &self.column_u[slot]);
+                m[(a, b)] -= e * sigma;
+            }
+        }
+        let Some(t) = m.lu().solve(&rhs) else {
+            return false;
+        };
+        for (b, &(j, sigma)) in self.changed.iter().enumerate() {
+            let coef = sigma * t[b];
+            if coef == 0.0 || !coef.is_finite() {
+                if !coef.is_finite() {
+                    return false;
+                }
+                continue;
+            }
+            let Some(slot) = slot_of(j, &self.column_rows) else {
+                return false;
+            };
+            for (x, c) in self.xt.iter_mut().zip(&self.column_x[slot]) {
+                *x += c * coef;
+            }
+            for (u, c) in self.ut.iter_mut().zip(&self.column_u[slot]) {
+                *u += c * coef;
+            }
+        }
+        true
+    }
+
+    /// The multipliers back into the solution (zero on rows without a finite bound).
+    fn store_duals(&self, sol: &mut QpSolution) {
+        for d in sol.dual_u.iter_mut() {
+            *d = InputVector::zeros();
+        }
+        for d in sol.dual_x.iter_mut() {
+            *d = StateVector::zeros();
+        }
+        for d in sol.dual_brake.iter_mut() {
+            *d = nalgebra::SVector::zeros();
+        }
+        for (row, &l) in self.rows.iter().zip(&self.lambda) {
+            match row.kind {
+                RowKind::Input => sol.dual_u[row.stage][row.index] = l,
+                RowKind::State => sol.dual_x[row.stage][row.index] = l,
+                RowKind::Brake => sol.dual_brake[row.stage][row.index] = l,
+            }
+        }
+    }
+}
+
+impl QpSolver for AlmSolver {
+    fn name(&self) -> &'static str {
+        "alm-newton-riccati"
+    }
+
+    fn solve(
+        &mut self,
+        qp: &StageQp,
+        sol: &mut QpSolution,
+        clock: &dyn Clock,
+        budget: Option<Duration>,
+    ) -> SolveReport {
+        let start = clock.now();
+        let n = qp.stages();
+        self.resize(n);
+        let mut report = SolveReport {
+            status: SolveStatus::NonFinite,
+            iterations: 0,
+            factorisations: 0,
+            solve_time: Duration::ZERO,
+            primal_residual: f64::NAN,
+            dual_residual: f64::NAN,
+        };
+        let finish = |mut r: SolveReport, status| {
+            r.status = status;
+            r.solve_time = clock.now().saturating_sub(start);
+            r
+        };
+        if sol.stages() != n || !qp.is_finite() {
+            return finish(report, SolveStatus::NonFinite);
+        }
+        if !sol.is_finite() {
+            *sol = QpSolution::zeros(n);
+        }
+        if !self.collect_rows(qp, sol) {
+            return finish(report, SolveStatus::Infeasible);
+        }
+        // A dynamically feasible start: the warm-start inputs rolled out through this QP.
+        sol.x[0] = qp.x0;
+        for k in 0..n {
+            sol.x[k + 1] = qp.dynamics[k].apply(&sol.x[k], &sol.u[k]);
+        }
+        Self::eval_rows(qp, &self.rows, &sol.x, &sol.u, &mut self.cw);
+        self.pattern();
+        let st = self.settings.clone();
+        let elapsed = |clock: &dyn Clock| clock.now().saturating_sub(start);
+        let mut outer = 0;
+        // Set when a converged point failed the stationarity check while low-rank corrections
+        // were in use: the next step starts from a fresh factorisation.
+        let mut polish = false;
+        loop {
+            // Inner loop: minimise φ for the current multipliers and penalties.
+            let mut inner_done = false;
+            let mut corrected_steps = 0;
+            while !inner_done {
+                if report.iterations >= st.max_iterations {
+                    self.store_duals(sol);
+                    return finish(report, SolveStatus::IterationLimit);
+                }
+                let first = report.factorisations == 0;
+                // Corrected steps carry the rounding of the small system; when they do not
+                // finish the subproblem within a few steps, a fresh factorisation does.
+                let stale = corrected_steps >= st.max_corrected_steps;
+                if first || !self.find_changed() || ((stale || polish) && !self.changed.is_empty())
+                {
+                    if let Some(b) = budget {
+                        if !first && elapsed(clock) + self.factor_time > b {
+                            self.store_duals(sol);
+                            return finish(report, SolveStatus::OutOfTime);
+                        }
+                    }
+                    let t0 = clock.now();
+                    if !self.refactor(qp) {
+                        return finish(report, SolveStatus::NonFinite);
+                    }
+                    self.factor_time = clock.now().saturating_sub(t0);
+                    report.factorisations += 1;
+                    corrected_steps = 0;
+                    polish = false;
+                }
+                if !self.changed.is_empty() {
+                    corrected_steps += 1;
+                }
+                if budget.is_some_and(|b| elapsed(clock) > b) {
+                    self.store_duals(sol);
+                    return finish(report, SolveStatus::OutOfTime);
+                }
+                self.ensure_columns(qp);
+                self.set_linear_terms(qp);
+                self.riccati
+                    .solve(qp, &self.lin_x, &self.lin_u, &mut self.xt, &mut self.ut);
+                if !self.apply_correction(qp) {
+                    return finish(report, SolveStatus::NonFinite);
+                }
+                report.iterations += 1;
+                Self::eval_rows(qp, &self.rows, &self.xt, &self.ut, &mut self.cw_newton);
+                // Same pattern at the Newton point as in the model: φ equals the model along the
+                // whole step (each row's pattern is convex along a line), so the Newton point is
+                // the exact minimiser.
+                let same = self
+                    .rows
+                    .iter()
+                    .zip(&self.cw_newton)
+                    .zip(&self.lambda)
+                    .zip(&self.active)
+                    .all(|(((row, &c), &l), &a)| side(c + l / row.mu, row.lo, row.hi) == a);
+                let tau = if same {
+                    inner_done = true;
+                    1.0
+                } else {
+                    // f's directional derivative from the model's optimality along the step:
+                    // m'(1) = 0 with m'' = d'Hd + Σ_active μ s², so f'(0) = −m'' − Σ_active μ s e₀.
+                    let curv = self.curvature(qp, sol);
+                    let mut g0 = -curv;
+                    for ((((row, &c), &cn), &l), &a) in self
+                        .rows
+                        .iter()
+                        .zip(&self.cw)
+                        .zip(&self.cw_newton)
+                        .zip(&self.lambda)
+                        .zip(&self.active)
+                    {
+                        if a != 0 {
+                            let s = cn - c;
+                            let v = c + l / row.mu;
+                            let e = v - v.clamp(row.lo, row.hi);
+                            g0 -= row.mu * s * (s + e);
+                        }
+                    }
+                    match self.line_search(g0, curv) {
+                        Some(t) => t,
+                        None => {
+                            inner_done = true;
+                            0.0
+                        }
+                    }
+                };
+                if tau != 0.0 {
+                    for k in 0..n {
+                        let du = (self.ut[k] - sol.u[k]) * tau;
+                        sol.u[k] += du;
+                        let dx = (self.xt[k + 1] - sol.x[k + 1]) * tau;
+                        sol.x[k + 1] += dx;
+                    }
+                    for (c, &cn) in self.cw.iter_mut().zip(&self.cw_newton) {
+                        *c += (cn - *c) * tau;
+                    }
+                }
+                if !sol.is_finite() {
+                    return finish(report, SolveStatus::NonFinite);
+                }
+                self.pattern();
+            }
+            // Multiplier update and the primal residual.
+            outer += 1;
+            let mut residual: f64 = 0.0;
+            for (((row, &c), l), prev) in self
+                .rows
+                .iter_mut()
+                .zip(&self.cw)
+                .zip(self.lambda.iter_mut())
+                .zip(self.residual_prev.iter_mut())
+            {
+                let v = c + *l / row.mu;
+                let p = v.clamp(row.lo, row.hi);
+                let r = (c - p).abs();
+                *l = row.mu * (v - p);
+                residual = residual.max(r);
+                if r > st.eps_abs && r > st.residual_decrease * *prev {
+                    row.mu = (row.mu * st.penalty_growth)
+                        .min(st.penalty_max * row_weight(row.lo, row.hi));
+                }
+                *prev = r;
+            }
+            report.primal_residual = residual;
+            if residual <= st.eps_abs {
+                self.store_duals(sol);
+                let (dual, scale) = qp.stationarity(sol);
+                report.dual_residual = dual;
+                if !dual.is_finite() {
+                    return finish(report, SolveStatus::NonFinite);
+                }
+                let corrected = !self.changed.is_empty();
+                if dual <= st.eps_dual_rel * scale.max(1.0) || !corrected {
+                    return finish(report, SolveStatus::Converged);
+                }
+                polish = true;
+            }
+            if outer >= st.max_outer_iterations {
+                self.store_duals(sol);
+                return finish(report, SolveStatus::IterationLimit);
+            }
+            self.pattern();
+        }
+    }
+}
