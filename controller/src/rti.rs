@@ -91,6 +91,11 @@ pub struct Mpmca<M: OutputModel> {
     qp: StageQp,
     plan: QpSolution,
     work: QpSolution,
+    /// The unfinished iterate of the last solve when it ran out of time or iterations: the
+    /// next cycle's warm start and linearisation trajectory (the real-time iteration goes on
+    /// across cycles), while the shifted converged plan stays the fallback that is applied.
+    iterate: QpSolution,
+    iterate_valid: bool,
     lin: Vec<LinearOutput>,
     reference: Vec<OutputVector>,
     om_state: OmVector,
@@ -134,6 +139,8 @@ impl<M: OutputModel> Mpmca<M> {
             safety,
             qp: StageQp::zeros(n),
             work: plan.clone(),
+            iterate: plan.clone(),
+            iterate_valid: false,
             plan,
             lin: vec![zero_lin; n],
             reference: vec![OutputVector::zeros(); n],
@@ -220,17 +227,23 @@ impl<M: OutputModel> Mpmca<M> {
         }
     }
 
-    /// Shifts the plan into `work` (inputs and duals) for the new cycle.
-    fn shift_plan(&mut self) {
+    /// Shifts the plan (or, with `from_iterate`, the unfinished iterate) into `work` (inputs
+    /// and duals) for the new cycle.
+    fn shift_plan(&mut self, from_iterate: bool) {
         let n = self.builder.stages();
         let dt0 = self.config.cycle_time;
+        let src = if from_iterate {
+            &self.iterate
+        } else {
+            &self.plan
+        };
         let mut j = 0;
         for k in 0..n {
             j = self.stage_at(self.builder.grid.time[k] + dt0, j);
-            self.work.u[k] = self.plan.u[j];
-            self.work.dual_u[k] = self.plan.dual_u[j];
-            self.work.dual_x[k + 1] = self.plan.dual_x[(j + 1).min(n)];
-            self.work.dual_brake[k + 1] = self.plan.dual_brake[(j + 1).min(n)];
+            self.work.u[k] = src.u[j];
+            self.work.dual_u[k] = src.dual_u[j];
+            self.work.dual_x[k + 1] = src.dual_x[(j + 1).min(n)];
+            self.work.dual_brake[k + 1] = src.dual_brake[(j + 1).min(n)];
         }
     }
 
@@ -307,7 +320,7 @@ impl<M: OutputModel> Mpmca<M> {
         x0.fixed_rows_mut::<N_OM>(IO).copy_from(&self.om_state);
         let stoppable = self.safety.violation(&q0, &v0) <= 1e-9;
 
-        self.shift_plan();
+        self.shift_plan(false);
         self.rollout(&x0, false);
         let mut report = SolveReport {
             status: SolveStatus::NonFinite,
@@ -321,16 +334,30 @@ impl<M: OutputModel> Mpmca<M> {
             report.status = SolveStatus::Infeasible;
         }
         if measured_finite && reference_finite && stoppable {
-            self.fill_reference(input);
-            self.builder
-                .build(&mut self.qp, &x0, &self.lin, &self.reference);
             // Keep the rolled-out shifted plan in `plan` in case the solve fails.
             self.plan.x.copy_from_slice(&self.work.x);
             self.plan.u.copy_from_slice(&self.work.u);
+            if self.iterate_valid {
+                // Continue the unfinished iterate: linearise along it and warm start from it.
+                self.shift_plan(true);
+                self.rollout(&x0, false);
+            }
+            self.fill_reference(input);
+            self.builder
+                .build(&mut self.qp, &x0, &self.lin, &self.reference);
             report = self.solver.solve(&self.qp, &mut self.work, clock, budget);
+            self.iterate_valid = matches!(
+                report.status,
+                SolveStatus::OutOfTime | SolveStatus::IterationLimit
+            ) && self.work.is_finite()
+                && self.work.duals_finite();
+            if self.iterate_valid {
+                self.iterate.copy_from(&self.work);
+            }
         } else {
             self.plan.x.copy_from_slice(&self.work.x);
             self.plan.u.copy_from_slice(&self.work.u);
+            self.iterate_valid = false;
         }
         let converged = report.status == SolveStatus::Converged && self.work.is_finite();
         let source = if converged {
@@ -350,26 +377,16 @@ impl<M: OutputModel> Mpmca<M> {
             }
         };
         if source != PlanSource::Solved {
-            // The multipliers of an unfinished solve (out of time or iterations) still carry
-            // its active set: the next cycle's warm start keeps them; any others are dropped.
-            let keep = matches!(
-                report.status,
-                SolveStatus::OutOfTime | SolveStatus::IterationLimit
-            ) && self.work.duals_finite();
-            if keep {
-                self.plan.dual_u.copy_from_slice(&self.work.dual_u);
-                self.plan.dual_x.copy_from_slice(&self.work.dual_x);
-                self.plan.dual_brake.copy_from_slice(&self.work.dual_brake);
-            } else {
-                for d in self.plan.dual_u.iter_mut() {
-                    *d = InputVector::zeros();
-                }
-                for d in self.plan.dual_x.iter_mut() {
-                    *d = StateVector::zeros();
-                }
-                for d in self.plan.dual_brake.iter_mut() {
-                    *d = nalgebra::SVector::zeros();
-                }
+            // The plan's multipliers belong to no solve now (an unfinished iterate keeps its
+            // own in `iterate`).
+            for d in self.plan.dual_u.iter_mut() {
+                *d = InputVector::zeros();
+            }
+            for d in self.plan.dual_x.iter_mut() {
+                *d = StateVector::zeros();
+            }
+            for d in self.plan.dual_brake.iter_mut() {
+                *d = nalgebra::SVector::zeros();
             }
         }
         // First step through the safety filter.
