@@ -5,6 +5,7 @@ pub mod closed_loop_experiments;
 pub mod metrics;
 pub mod nodes;
 pub mod plot;
+pub mod regress;
 pub mod run_folder;
 pub mod scenario;
 pub mod session;

@@ -36,6 +36,9 @@ enum Command {
     /// The paper's experiments on the bench (run folders with JSON, CSV and PNG).
     #[command(subcommand)]
     Experiment(Experiment),
+    /// Emulated-hardware regression suite: scenarios and fault injection against golden
+    /// figures (`fixtures/golden`), pass/fail table, nonzero exit on failure.
+    Regress(cli::regress::Args),
 }
 
 #[derive(Subcommand)]
@@ -88,6 +91,7 @@ fn main() -> std::process::ExitCode {
         Command::Experiment(Experiment::Prediction(a)) => cli::experiment_prediction::run(a),
         Command::Experiment(Experiment::Cwa(a)) => cli::experiment_cwa::run(a),
         Command::Experiment(Experiment::Oscillation(a)) => cli::experiment_oscillation::run(a),
+        Command::Regress(a) => cli::regress::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

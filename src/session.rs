@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use controller::washout::Cwa;
-use controller::{AdmmSettings, AdmmSolver, MpcConfig, Mpmca};
+use controller::{AdmmSettings, AdmmSolver, MpcConfig, Mpmca, QpSolver};
 use hil::rsi::{ClientSettings, ServerSettings};
 use hil::runtime::{
     MpmcaNode, MpmcaNodeSettings, Pacing, PlantNode, PlantNodeSettings, PlantReport, ReferenceLink,
@@ -110,6 +110,19 @@ pub fn build_controller(
     start: AxisVector,
     sink: crate::nodes::cueing_client::RecordSink,
 ) -> anyhow::Result<CueingClient> {
+    build_controller_with_solver(scenario, parts, start, sink, None)
+}
+
+/// As [`build_controller`], with the MPMCA's QP solver given (`None`: the structured ADMM
+/// solver with default settings, as every session uses). The regression suite passes a solver
+/// that fails on chosen cycles (`regress::FaultySolver`); ignored for the CWA.
+pub fn build_controller_with_solver(
+    scenario: &Scenario,
+    parts: &SessionParts,
+    start: AxisVector,
+    sink: crate::nodes::cueing_client::RecordSink,
+    solver: Option<Box<dyn QpSolver + Send>>,
+) -> anyhow::Result<CueingClient> {
     let dt = parts.mpc.cycle_time;
     let cwa = || {
         Cwa::new(parts.cms.clone(), &scenario.controller.cwa, dt)
@@ -119,14 +132,10 @@ pub fn build_controller(
     let (controller, shadow) = match scenario.controller.kind {
         ControllerKind::Mpmca => {
             let stages = parts.mpc.horizon_steps;
-            let solver = AdmmSolver::new(AdmmSettings::default(), stages);
-            let mpmca = Mpmca::new(
-                parts.mpc.clone(),
-                parts.cms.clone(),
-                Box::new(solver),
-                start,
-            )
-            .map_err(|e| anyhow::anyhow!("{}: [controller.mpmca] {e}", scenario.name))?;
+            let solver = solver
+                .unwrap_or_else(|| Box::new(AdmmSolver::new(AdmmSettings::default(), stages)));
+            let mpmca = Mpmca::new(parts.mpc.clone(), parts.cms.clone(), solver, start)
+                .map_err(|e| anyhow::anyhow!("{}: [controller.mpmca] {e}", scenario.name))?;
             let budget = realtime.then(|| Duration::from_secs_f64(dt * 0.8));
             (
                 CueingController::Mpmca {
@@ -310,11 +319,21 @@ pub fn mpmca_node_settings(
     reference_listen: SocketAddr,
     realtime: bool,
 ) -> MpmcaNodeSettings {
+    let defaults = ClientSettings::default();
     MpmcaNodeSettings {
         bind,
         client: ClientSettings {
             peer: Some(plant),
-            ..ClientSettings::default()
+            // Lockstep: the session is lost only after LOCKSTEP_PATIENCE without a state. The
+            // default (1 s) counts from the last state received, so one controller cycle
+            // slower than 1 s (a non-converging MPMCA solve in a debug build) ended the
+            // controller node and the plant stopped on missing commands.
+            idle_timeout: if realtime {
+                defaults.idle_timeout
+            } else {
+                LOCKSTEP_PATIENCE
+            },
+            ..defaults
         },
         reference: Some(ReferenceLink {
             listen: reference_listen,

@@ -16,4 +16,5 @@ mod identify_csv;
 pub mod node_mpmca;
 pub mod node_plant;
 pub mod node_vehicle;
+pub mod regress;
 pub mod run;

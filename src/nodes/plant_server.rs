@@ -54,6 +54,11 @@ impl PlantServer {
         self.plant.summary()
     }
 
+    /// The report of the newest cycle (`None` before the first).
+    pub fn last_report(&self) -> Option<&CycleReport> {
+        self.last.as_ref()
+    }
+
     /// Every cycle's report, if kept.
     pub fn take_reports(&mut self) -> Vec<CycleReport> {
         self.reports.take().unwrap_or_default()
