@@ -16,7 +16,7 @@ pub enum RegressKind {
     /// The plant and the controller on `hil::sim::MotionPair` (real RSI machines, real
     /// emulator, real controller, the vehicle in process) on a virtual clock in real-time
     /// pacing (12 ms cycles, 12 ms reply deadline), with the network impaired as given.
-    Pair(PairFault),
+    Pair(Box<PairFault>),
     /// As `Pair` without network faults, the MPMCA's QP solver failing on chosen solves.
     SolverFault(Vec<SolverFault>),
     /// The plant node (UDP, lockstep) and the vehicle node in this process, the controller

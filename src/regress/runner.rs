@@ -121,7 +121,7 @@ pub fn run_one(
         RegressKind::Session => run_nominal(&scenario, &entry.expect, &dir, tick.clone()),
         RegressKind::Pair(fault) => run_pair(
             &scenario,
-            PairInjection::Motion(fault),
+            PairInjection::Motion(fault.as_ref()),
             &entry.expect,
             &dir,
             tick.clone(),
