@@ -1,8 +1,9 @@
 //! The controller as a real child process (`cuebench mpmca`), killed with SIGKILL.
 //!
 //! The plant node and the vehicle node run in this process on loopback UDP in lockstep, with
-//! a 200 ms reply timeout (a live CWA answers in well under a millisecond; a dead one is
-//! detected in 200 ms per cycle). When the plant has applied the cycle of state `kill_after`
+//! a 1 s reply timeout (a live CWA answers in about a millisecond, so even a loaded machine
+//! does not make it late; a dead one costs 1 s per cycle, and the stop takes about five
+//! cycles). When the plant has applied the cycle of state `kill_after`
 //! it holds (inside `MotionServer::apply`, before it sends the next state) until the child is
 //! killed and reaped, so the kill always falls between the same two cycles and the run is
 //! reproducible. Both recordings are then read back: the plant node's own recording and the
@@ -35,7 +36,7 @@ use crate::session::{
 };
 
 /// Lockstep reply timeout of the plant node in this scenario.
-pub const KILL_REPLY_TIMEOUT: Duration = Duration::from_millis(200);
+pub const KILL_REPLY_TIMEOUT: Duration = Duration::from_secs(1);
 /// Cycles a controlled stop may take beyond the scenario's end before the run is cut.
 const STOP_GUARD_CYCLES: u64 = 500;
 
@@ -180,13 +181,23 @@ pub fn run_killed_controller(
     });
     // Whatever happened, the child does not outlive the scenario.
     let final_status = reap(&mut child);
+    let child_says = || {
+        format!(
+            "the controller process ({}) exited {}; its log {}:\n{}",
+            binary.display(),
+            final_status
+                .as_ref()
+                .map_or_else(|e| e.to_string(), |s| s.to_string()),
+            child_log.display(),
+            std::fs::read_to_string(&child_log).unwrap_or_default()
+        )
+    };
     let plant_report = plant_out
         .map_err(|_| anyhow::anyhow!("the plant node panicked"))?
-        .context("plant node")?;
+        .with_context(|| format!("plant node; {}", child_says()))?;
     let kill_status = kill_status
-        .context("the plant ended before the kill cycle")?
+        .with_context(|| format!("the plant ended before the kill cycle; {}", child_says()))?
         .context("killing the controller process")?;
-    let _ = final_status;
 
     let reports = server.take_reports();
     let summary = server.summary().clone();
