@@ -115,6 +115,11 @@ pub fn table(results: &[ScenarioResult], update: bool) -> String {
             }
         }
     }
+    let _ = writeln!(
+        s,
+        "rows/cyc: recorded rows / cycles run (the plant's recording; for sessions the \
+         controller's, which also holds the plant's last state, marked ended)"
+    );
     let known: Vec<&str> = results
         .iter()
         .filter(|r| r.checks.iter().any(|c| c.name.starts_with("known issue")))
