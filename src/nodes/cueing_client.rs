@@ -145,9 +145,12 @@ impl MotionClient for CueingClient {
                 };
                 match mpmca.step(&input, &self.clock, *budget) {
                     Ok(out) => {
+                        // y^e as the controller expects the IMU to measure it: through the
+                        // OM when the OM is in the prediction model (eq. (13)–(15)), the
+                        // kinematic output itself when it is excluded (identity pass-through).
                         record
                             .expected
-                            .copy_from_slice(out.output_expected[0].as_slice());
+                            .copy_from_slice(out.output_expected_om[0].as_slice());
                         record.solver_status = match out.source {
                             PlanSource::Solved => status_name(out.report.status),
                             PlanSource::ShiftedPlan => "shifted_plan",

@@ -13,7 +13,9 @@ pub struct CycleRecord {
     pub reference: [f64; 6],
     /// First sample of the prediction ŷp sent with it.
     pub prediction_first: [f64; 6],
-    /// Expected output y^e of the controller's model for the command of this cycle.
+    /// Expected output y^e of the controller's model for the command of this cycle: the
+    /// specific force after the oscillation model when the MPMCA includes it (eq. (13)–(15)),
+    /// what the IMU should measure; the kinematic output otherwise.
     pub expected: [f64; 6],
     /// Measured output y^m from the plant's IMU.
     pub measured: [f64; 6],
