@@ -115,7 +115,8 @@ impl<M: OutputModel> Mpmca<M> {
         config.validate()?;
         let builder = QpBuilder::new(&config);
         let n = builder.stages();
-        let safety = SafetyFilter::new(&config.limits);
+        let safety = SafetyFilter::new(&config.limits)
+            .with_braking_fraction(config.braking.acceleration_fraction);
         let jac = model.output_jacobians(&position, &AxisVector::zeros(), &AxisVector::zeros());
         let om_state = builder.om[0].steady_state(&jac.y.fixed_rows::<3>(0).into_owned());
         let report = SolveReport {
@@ -259,7 +260,7 @@ impl<M: OutputModel> Mpmca<M> {
             let v = x.fixed_rows::<N_AXES>(IV).into_owned();
             let dt = self.builder.grid.dt[k];
             if braking {
-                self.work.u[k] = self.safety.braking_acceleration(&v, dt);
+                self.work.u[k] = self.safety.braking_acceleration(&q, &v, dt);
             }
             let u = self.work.u[k];
             let jac = self.model.output_jacobians(&q, &v, &u);

@@ -25,24 +25,58 @@ pub struct SafetyFilter {
     position_max: AxisVector,
     velocity_max: AxisVector,
     acceleration_max: AxisVector,
+    /// Preferred braking deceleration as a fraction of the limit (headroom for the servo).
+    braking_fraction: f64,
 }
 
 impl SafetyFilter {
-    /// The filter for `limits`.
+    /// The filter for `limits` (braking plans decelerate at the full limit).
     pub fn new(limits: &AxisLimits) -> Self {
         Self {
             position_min: AxisVector::from_column_slice(&limits.position_min),
             position_max: AxisVector::from_column_slice(&limits.position_max),
             velocity_max: AxisVector::from_column_slice(&limits.velocity_max),
             acceleration_max: AxisVector::from_column_slice(&limits.acceleration_max),
+            braking_fraction: 1.0,
         }
     }
 
-    /// Braking acceleration: each axis decelerates at its limit towards rest, reaching it
-    /// exactly within a step when it can (exact for the double integrator).
-    pub fn braking_acceleration(&self, v: &AxisVector, dt: f64) -> AxisVector {
+    /// Braking plans decelerate at `fraction`·a_max (the braking constraint's a_b, e.g. 0.9)
+    /// whenever that still stops the axis before its limit, and at up to a_max otherwise, so a
+    /// braking plan leaves the servo headroom below the plant's acceleration supervision.
+    pub fn with_braking_fraction(mut self, fraction: f64) -> Self {
+        self.braking_fraction = fraction.clamp(f64::MIN_POSITIVE, 1.0);
+        self
+    }
+
+    /// Braking acceleration: each axis decelerates towards rest at the braking fraction of its
+    /// limit, or more (up to the limit) when that is needed to stop before the position limit
+    /// it moves to (v²/(2d)), reaching rest exactly within a step when it can (exact for the
+    /// double integrator).
+    pub fn braking_acceleration(&self, q: &AxisVector, v: &AxisVector, dt: f64) -> AxisVector {
+        self.braking_at(q, v, dt, self.braking_fraction)
+    }
+
+    /// [`Self::braking_acceleration`] with the preferred fraction given.
+    fn braking_at(&self, q: &AxisVector, v: &AxisVector, dt: f64, fraction: f64) -> AxisVector {
         AxisVector::from_fn(|i, _| {
-            let a = self.acceleration_max[i].min(v[i].abs() / dt);
+            let amax = self.acceleration_max[i];
+            let distance = if v[i] > 0.0 {
+                self.position_max[i] - q[i]
+            } else {
+                q[i] - self.position_min[i]
+            };
+            // The discrete double integrator at constant deceleration travels about half a
+            // step's distance more than the continuous stop.
+            let room = distance - 0.5 * v[i].abs() * dt;
+            let needed = if room.is_finite() && room > 0.0 {
+                v[i] * v[i] / (2.0 * room)
+            } else if room.is_finite() {
+                amax
+            } else {
+                0.0
+            };
+            let a = (fraction * amax).max(needed).min(amax).min(v[i].abs() / dt);
             -v[i].signum() * a
         })
     }
@@ -86,7 +120,8 @@ impl SafetyFilter {
         u: &AxisVector,
         dt: f64,
     ) -> (AxisSetpoint, usize) {
-        let brake = self.braking_acceleration(v0, dt);
+        // The last guard brakes at the full limit.
+        let brake = self.braking_at(q0, v0, dt, 1.0);
         let mut out = AxisSetpoint {
             position: [0.0; N_AXES],
             velocity: [0.0; N_AXES],
