@@ -203,10 +203,13 @@ fn opaque_sections_deserialise_with_named_errors() {
     #[serde(deny_unknown_fields)]
     struct Mpmca {
         oscillation_model: Om,
+        #[serde(default)]
+        solver: Option<String>,
     }
     let s = Scenario::default_embedded();
     let m: Mpmca = s.section("controller.mpmca").unwrap();
     assert_eq!(m.oscillation_model, Om::Included(toml::Table::new()));
+    assert_eq!(m.solver.as_deref(), Some("alm"));
     let s = from_overlay_str(
         "[controller.mpmca]\noscillation_model = \"excluded\"\n",
         USER,
