@@ -115,7 +115,7 @@ pub struct AdmmSolver {
 /// Relative penalty weight of a constraint row with bounds [lo, hi]: 1/scale² with scale the
 /// half-width of a two-sided box (the row's natural range, an equilibration of the rows) and 1
 /// for one-sided rows; 0 for a free row (no constraint).
-fn row_weight(lo: f64, hi: f64) -> f64 {
+pub(crate) fn row_weight(lo: f64, hi: f64) -> f64 {
     match (lo.is_finite(), hi.is_finite()) {
         (true, true) => {
             let half = 0.5 * (hi - lo);
@@ -365,14 +365,7 @@ impl QpSolver for AdmmSolver {
         let start = clock.now();
         let n = qp.stages();
         self.resize(n);
-        let mut report = SolveReport {
-            status: SolveStatus::NonFinite,
-            iterations: 0,
-            factorisations: 0,
-            solve_time: Duration::ZERO,
-            primal_residual: f64::NAN,
-            dual_residual: f64::NAN,
-        };
+        let mut report = SolveReport::unsolved();
         let finish = |mut r: SolveReport, status| {
             r.status = status;
             r.solve_time = clock.now().saturating_sub(start);

@@ -22,6 +22,8 @@ use std::time::Duration;
 
 use nalgebra::{SMatrix, SVector};
 
+// Row equilibration shared with ADMM (every row here has a finite bound, so never 0).
+use crate::admm_solver::row_weight;
 use crate::clock::Clock;
 use crate::dims::*;
 use crate::qp::{QpSolution, StageQp};
@@ -112,21 +114,6 @@ struct Row {
     hi: f64,
     /// Penalty μ_i.
     mu: f64,
-}
-
-/// Relative penalty weight of a row with bounds [lo, hi] (an equilibration of the rows): the
-/// inverse square of a two-sided box's half-width, 1 for one-sided rows.
-fn row_weight(lo: f64, hi: f64) -> f64 {
-    if lo.is_finite() && hi.is_finite() {
-        let half = 0.5 * (hi - lo);
-        if half > 1e-9 {
-            1.0 / (half * half)
-        } else {
-            1e3
-        }
-    } else {
-        1.0
-    }
 }
 
 /// −1 below the lower bound, +1 above the upper bound, 0 inside.
@@ -662,14 +649,7 @@ impl QpSolver for AlmSolver {
         let start = clock.now();
         let n = qp.stages();
         self.resize(n);
-        let mut report = SolveReport {
-            status: SolveStatus::NonFinite,
-            iterations: 0,
-            factorisations: 0,
-            solve_time: Duration::ZERO,
-            primal_residual: f64::NAN,
-            dual_residual: f64::NAN,
-        };
+        let mut report = SolveReport::unsolved();
         let finish = |mut r: SolveReport, status| {
             r.status = status;
             r.solve_time = clock.now().saturating_sub(start);

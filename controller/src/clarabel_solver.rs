@@ -90,14 +90,7 @@ impl QpSolver for ClarabelSolver {
         let start = clock.now();
         let n = qp.stages();
         let nv = STRIDE * n;
-        let mut report = SolveReport {
-            status: SolveStatus::NonFinite,
-            iterations: 0,
-            factorisations: 0,
-            solve_time: Duration::ZERO,
-            primal_residual: f64::NAN,
-            dual_residual: f64::NAN,
-        };
+        let mut report = SolveReport::unsolved();
         // Cost (upper triangle).
         let mut p = Triplets::default();
         let mut q = vec![0.0; nv];

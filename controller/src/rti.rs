@@ -323,14 +323,7 @@ impl<M: OutputModel> Mpmca<M> {
 
         self.shift_plan(false);
         self.rollout(&x0, false);
-        let mut report = SolveReport {
-            status: SolveStatus::NonFinite,
-            iterations: 0,
-            factorisations: 0,
-            solve_time: Duration::ZERO,
-            primal_residual: f64::NAN,
-            dual_residual: f64::NAN,
-        };
+        let mut report = SolveReport::unsolved();
         if !stoppable && measured_finite {
             report.status = SolveStatus::Infeasible;
         }

@@ -37,6 +37,21 @@ pub struct SolveReport {
     pub dual_residual: f64,
 }
 
+impl SolveReport {
+    /// The report of a solve that has not produced anything yet: `NonFinite`, no iterations,
+    /// NaN residuals (solvers fill it in as they go).
+    pub fn unsolved() -> Self {
+        Self {
+            status: SolveStatus::NonFinite,
+            iterations: 0,
+            factorisations: 0,
+            solve_time: Duration::ZERO,
+            primal_residual: f64::NAN,
+            dual_residual: f64::NAN,
+        }
+    }
+}
+
 /// A QP solver for [`StageQp`].
 pub trait QpSolver {
     /// Short name for reports.
