@@ -26,6 +26,7 @@ use nalgebra::{SMatrix, SVector};
 use crate::admm_solver::row_weight;
 use crate::clock::Clock;
 use crate::dims::*;
+use crate::alm_rows::{RowArrays, RowLayout};
 use crate::qp::{QpSolution, StageQp};
 use crate::riccati::{HessianShift, Riccati};
 use crate::solver::{QpSolver, SolveReport, SolveStatus};
@@ -93,29 +94,6 @@ impl AlmSettings {
 /// Woodbury correction) before the Hessian is factorised again.
 pub const MAX_CORRECTIONS: usize = 12;
 
-/// Which constraint a row is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum RowKind {
-    /// Input i of stage k.
-    Input,
-    /// State component i of stage k.
-    State,
-    /// Braking row i of stage k.
-    Brake,
-}
-
-/// One constraint row with a finite bound: `lo ≤ c'w ≤ hi`.
-#[derive(Clone, Copy, Debug)]
-struct Row {
-    kind: RowKind,
-    stage: usize,
-    index: usize,
-    lo: f64,
-    hi: f64,
-    /// Penalty μ_i.
-    mu: f64,
-}
-
 /// −1 below the lower bound, +1 above the upper bound, 0 inside.
 #[inline]
 fn side(v: f64, lo: f64, hi: f64) -> i8 {
@@ -135,7 +113,11 @@ pub struct AlmSolver {
     settings: AlmSettings,
     riccati: Riccati,
     shift: HessianShift,
-    rows: Vec<Row>,
+    /// Row layout of the last problem (see [`RowLayout`]), bounds and penalties μ_i per row.
+    layout: RowLayout,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    mu: Vec<f64>,
     lambda: Vec<f64>,
     /// c_i'w at the current iterate.
     cw: Vec<f64>,
@@ -172,7 +154,10 @@ impl AlmSolver {
             settings,
             riccati: Riccati::new(n),
             shift: HessianShift::zeros(n),
-            rows: Vec::new(),
+            layout: RowLayout::default(),
+            lo: Vec::new(),
+            hi: Vec::new(),
+            mu: Vec::new(),
             lambda: Vec::new(),
             cw: Vec::new(),
             cw_newton: Vec::new(),
@@ -214,146 +199,65 @@ impl AlmSolver {
         self.column_u = vec![vec![InputVector::zeros(); n]; MAX_CORRECTIONS];
     }
 
-    /// Collects the rows with a finite bound and their warm-start multipliers; false if a bound
-    /// pair is inverted (an empty box: infeasible).
+    /// Sets up the rows of `qp` (bounds, initial penalties) and their warm-start multipliers
+    /// from `sol`; false if a bound pair is inverted (an empty box: infeasible).
     fn collect_rows(&mut self, qp: &StageQp, sol: &QpSolution) -> bool {
-        let n = qp.stages();
         let mu0 = self.settings.penalty;
-        self.rows.clear();
-        self.lambda.clear();
-        let mut ok = true;
-        let mut push = |rows: &mut Vec<Row>, lambda: &mut Vec<f64>, row: Row, y: f64| {
-            ok &= row.lo <= row.hi;
-            if row.lo.is_finite() || row.hi.is_finite() {
-                rows.push(row);
-                lambda.push(if y.is_finite() { y } else { 0.0 });
-            }
-        };
-        for k in 0..n {
-            for i in 0..NU {
-                let (lo, hi) = (qp.u_lo[k][i], qp.u_hi[k][i]);
-                let row = Row {
-                    kind: RowKind::Input,
-                    stage: k,
-                    index: i,
-                    lo,
-                    hi,
-                    mu: mu0 * row_weight(lo, hi),
-                };
-                push(&mut self.rows, &mut self.lambda, row, sol.dual_u[k][i]);
-            }
+        self.layout = RowLayout::new(qp.stages());
+        let m = self.layout.len();
+        for v in [
+            &mut self.lo,
+            &mut self.hi,
+            &mut self.mu,
+            &mut self.lambda,
+            &mut self.cw,
+            &mut self.cw_newton,
+            &mut self.mu_factored,
+        ] {
+            v.resize(m, 0.0);
         }
-        for k in 1..=n {
-            let s = &qp.state[k];
-            for i in 0..NX {
-                let (lo, hi) = (s.lo[i], s.hi[i]);
-                let row = Row {
-                    kind: RowKind::State,
-                    stage: k,
-                    index: i,
-                    lo,
-                    hi,
-                    mu: mu0 * row_weight(lo, hi),
-                };
-                push(&mut self.rows, &mut self.lambda, row, sol.dual_x[k][i]);
-            }
-            for (j, b) in s.brake.iter().enumerate() {
-                let row = Row {
-                    kind: RowKind::Brake,
-                    stage: k,
-                    index: j,
-                    lo: f64::NEG_INFINITY,
-                    hi: b.upper,
-                    mu: mu0,
-                };
-                push(&mut self.rows, &mut self.lambda, row, sol.dual_brake[k][j]);
-            }
+        let ok = self.layout.bounds(qp, &mut self.lo, &mut self.hi);
+        for ((mu, &lo), &hi) in self.mu.iter_mut().zip(&self.lo).zip(&self.hi) {
+            // A row without a finite bound is inert; any positive μ keeps λ/μ defined.
+            let w = row_weight(lo, hi);
+            *mu = if w > 0.0 { mu0 * w } else { 1.0 };
         }
-        let m = self.rows.len();
-        self.cw.resize(m, 0.0);
-        self.cw_newton.resize(m, 0.0);
+        self.layout.gather_duals(sol, &mut self.lambda);
         self.active.resize(m, 0);
         self.active_factored.clear();
         self.active_factored.resize(m, 0);
-        self.mu_factored.clear();
-        self.mu_factored.resize(m, 0.0);
+        self.mu_factored.fill(0.0);
         self.column_rows.clear();
         self.residual_prev.clear();
         self.residual_prev.resize(m, f64::INFINITY);
         ok
     }
 
-    /// c'w of every row at (x, u).
-    fn eval_rows(
-        qp: &StageQp,
-        rows: &[Row],
-        x: &[StateVector],
-        u: &[InputVector],
-        out: &mut [f64],
-    ) {
-        for (row, o) in rows.iter().zip(out.iter_mut()) {
-            *o = Self::row_value(qp, row, x, u);
-        }
-    }
-
     /// The active pattern at c'w = `cw` for the current multipliers.
     fn pattern(&mut self) {
-        for (((a, row), &c), &l) in self
+        for ((((a, &c), &l), &mu), (&lo, &hi)) in self
             .active
             .iter_mut()
-            .zip(&self.rows)
             .zip(&self.cw)
             .zip(&self.lambda)
+            .zip(&self.mu)
+            .zip(self.lo.iter().zip(&self.hi))
         {
-            *a = side(c + l / row.mu, row.lo, row.hi);
+            *a = side(c + l / mu, lo, hi);
         }
     }
 
-    /// Hessian shifts of the active rows.
-    fn set_shift(&mut self) {
-        for v in self.shift.x_diag.iter_mut() {
-            *v = StateVector::zeros();
-        }
-        for v in self.shift.u_diag.iter_mut() {
-            *v = InputVector::zeros();
-        }
-        for v in self.shift.brake_weight.iter_mut() {
-            *v = nalgebra::SVector::zeros();
-        }
-        for (row, &a) in self.rows.iter().zip(&self.active) {
-            if a == 0 {
-                continue;
-            }
-            match row.kind {
-                RowKind::Input => self.shift.u_diag[row.stage][row.index] += row.mu,
-                RowKind::State => self.shift.x_diag[row.stage][row.index] += row.mu,
-                RowKind::Brake => self.shift.brake_weight[row.stage][row.index] += row.mu,
-            }
-        }
-    }
-
-    /// Linear terms (λ_i − μ_i·bound_i)·c_i of the active rows.
+    /// Linear terms (λ_i − μ_i·bound_i)·c_i of the active rows into (lin_x, lin_u).
     fn set_linear_terms(&mut self, qp: &StageQp) {
-        for v in self.lin_x.iter_mut() {
-            *v = StateVector::zeros();
-        }
-        for v in self.lin_u.iter_mut() {
-            *v = InputVector::zeros();
-        }
-        for ((row, &a), &l) in self.rows.iter().zip(&self.active).zip(&self.lambda) {
-            let bound = match a {
-                1 => row.hi,
-                -1 => row.lo,
-                _ => continue,
-            };
-            Self::add_row_to(
-                qp,
-                row,
-                l - row.mu * bound,
-                &mut self.lin_x,
-                &mut self.lin_u,
-            );
-        }
+        let rows = RowArrays {
+            active: &self.active,
+            lambda: &self.lambda,
+            mu: &self.mu,
+            lo: &self.lo,
+            hi: &self.hi,
+        };
+        self.layout
+            .scatter_linear(qp, rows, &mut self.lin_x, &mut self.lin_u);
     }
 
     /// d'H_f d of the cost's Hessian for the step d = (xt − x, ut − u) (d_x0 = 0).
@@ -377,19 +281,20 @@ impl AlmSolver {
     /// at either end: each row's value is linear in τ and the box convex) as (v₀, s, lo, hi, μ).
     fn collect_line_rows(&mut self, tau_max: f64) {
         self.line_rows.clear();
-        for (((row, &c), &cn), &l) in self
-            .rows
+        for ((((&c, &cn), &l), &mu), (&lo, &hi)) in self
+            .cw
             .iter()
-            .zip(&self.cw)
             .zip(&self.cw_newton)
             .zip(&self.lambda)
+            .zip(&self.mu)
+            .zip(self.lo.iter().zip(&self.hi))
         {
             let s = cn - c;
-            let v0 = c + l / row.mu;
+            let v0 = c + l / mu;
             let v1 = v0 + tau_max * s;
-            let inside = |v: f64| v >= row.lo && v <= row.hi;
+            let inside = |v: f64| v >= lo && v <= hi;
             if !(inside(v0) && inside(v1)) {
-                self.line_rows.push([v0, s, row.lo, row.hi, row.mu]);
+                self.line_rows.push([v0, s, lo, hi, mu]);
             }
         }
     }
@@ -452,47 +357,18 @@ impl AlmSolver {
         Some(tau)
     }
 
-    /// The value of row `row` at (x, u).
-    #[inline]
-    fn row_value(qp: &StageQp, row: &Row, x: &[StateVector], u: &[InputVector]) -> f64 {
-        match row.kind {
-            RowKind::Input => u[row.stage][row.index],
-            RowKind::State => x[row.stage][row.index],
-            RowKind::Brake => qp.state[row.stage].brake[row.index].eval(&x[row.stage]),
-        }
-    }
-
-    /// Adds `scale`·c_j of row `j` to the linear terms (lin_x, lin_u).
-    fn add_row_to(
-        qp: &StageQp,
-        row: &Row,
-        scale: f64,
-        lin_x: &mut [StateVector],
-        lin_u: &mut [InputVector],
-    ) {
-        match row.kind {
-            RowKind::Input => lin_u[row.stage][row.index] += scale,
-            RowKind::State => lin_x[row.stage][row.index] += scale,
-            RowKind::Brake => {
-                let b = &qp.state[row.stage].brake[row.index];
-                lin_x[row.stage][b.axis] += scale * b.coef_q;
-                lin_x[row.stage][IV + b.axis] += scale * b.coef_v;
-            }
-        }
-    }
-
     /// The rows whose Hessian term in the current model (pattern and penalties) differs from the
     /// factorised one; false if there are more than [`MAX_CORRECTIONS`].
     fn find_changed(&mut self) -> bool {
         self.changed.clear();
-        for (j, ((row, &a), (&af, &muf))) in self
-            .rows
+        for (j, ((&mu, &a), (&af, &muf))) in self
+            .mu
             .iter()
             .zip(&self.active)
             .zip(self.active_factored.iter().zip(&self.mu_factored))
             .enumerate()
         {
-            let now = if a != 0 { row.mu } else { 0.0 };
+            let now = if a != 0 { mu } else { 0.0 };
             let then = if af != 0 { muf } else { 0.0 };
             if now != then {
                 if self.changed.len() == MAX_CORRECTIONS {
@@ -506,14 +382,13 @@ impl AlmSolver {
 
     /// Factorises the Hessian of the current model; drops the correction columns.
     fn refactor(&mut self, qp: &StageQp) -> bool {
-        self.set_shift();
+        self.layout
+            .scatter_shift(&self.active, &self.mu, &mut self.shift);
         if self.riccati.factor(qp, &self.shift).is_err() {
             return false;
         }
         self.active_factored.copy_from_slice(&self.active);
-        for (m, row) in self.mu_factored.iter_mut().zip(&self.rows) {
-            *m = row.mu;
-        }
+        self.mu_factored.copy_from_slice(&self.mu);
         self.column_rows.clear();
         self.changed.clear();
         true
@@ -546,7 +421,7 @@ impl AlmSolver {
                 self.drop_unused_columns();
             }
             let slot = self.column_rows.len();
-            let row = self.rows[j];
+            let stage = self.layout.decode(j).stage;
             // lin_x / lin_u are scratch here (zero outside the row's entries).
             for v in self.lin_x.iter_mut() {
                 *v = StateVector::zeros();
@@ -554,12 +429,13 @@ impl AlmSolver {
             for v in self.lin_u.iter_mut() {
                 *v = InputVector::zeros();
             }
-            Self::add_row_to(qp, &row, 1.0, &mut self.lin_x, &mut self.lin_u);
+            self.layout
+                .add_row_to(qp, j, 1.0, &mut self.lin_x, &mut self.lin_u);
             self.riccati.solve_homogeneous(
                 qp,
                 &self.lin_x,
                 &self.lin_u,
-                row.stage,
+                stage,
                 &mut self.column_x[slot],
                 &mut self.column_u[slot],
             );
@@ -579,13 +455,14 @@ impl AlmSolver {
         let mut rhs = SVector::<f64, MAX_CORRECTIONS>::zeros();
         let slot_of = |j: usize, rows: &[usize]| rows.iter().position(|&x| x == j);
         for (a, &(i, _)) in self.changed.iter().enumerate() {
-            let row_i = &self.rows[i];
-            rhs[a] = Self::row_value(qp, row_i, &self.xt, &self.ut);
+            rhs[a] = self.layout.value(qp, i, &self.xt, &self.ut);
             for (b, &(j, sigma)) in self.changed.iter().enumerate() {
                 let Some(slot) = slot_of(j, &self.column_rows) else {
                     return false;
                 };
-                let e = Self::row_value(qp, row_i, &self.column_x[slot], &self.column_u[slot]);
+                let e = self
+                    .layout
+                    .value(qp, i, &self.column_x[slot], &self.column_u[slot]);
                 m[(a, b)] -= e * sigma;
             }
         }
@@ -615,22 +492,7 @@ impl AlmSolver {
 
     /// The multipliers back into the solution (zero on rows without a finite bound).
     fn store_duals(&self, sol: &mut QpSolution) {
-        for d in sol.dual_u.iter_mut() {
-            *d = InputVector::zeros();
-        }
-        for d in sol.dual_x.iter_mut() {
-            *d = StateVector::zeros();
-        }
-        for d in sol.dual_brake.iter_mut() {
-            *d = nalgebra::SVector::zeros();
-        }
-        for (row, &l) in self.rows.iter().zip(&self.lambda) {
-            match row.kind {
-                RowKind::Input => sol.dual_u[row.stage][row.index] = l,
-                RowKind::State => sol.dual_x[row.stage][row.index] = l,
-                RowKind::Brake => sol.dual_brake[row.stage][row.index] = l,
-            }
-        }
+        self.layout.scatter_duals(&self.lambda, sol);
     }
 }
 
@@ -669,7 +531,7 @@ impl QpSolver for AlmSolver {
         for k in 0..n {
             sol.x[k + 1] = qp.dynamics[k].apply(&sol.x[k], &sol.u[k]);
         }
-        Self::eval_rows(qp, &self.rows, &sol.x, &sol.u, &mut self.cw);
+        self.layout.eval(qp, &sol.x, &sol.u, &mut self.cw);
         self.pattern();
         let st = self.settings.clone();
         let elapsed = |clock: &dyn Clock| clock.now().saturating_sub(start);
@@ -722,17 +584,19 @@ impl QpSolver for AlmSolver {
                     return finish(report, SolveStatus::NonFinite);
                 }
                 report.iterations += 1;
-                Self::eval_rows(qp, &self.rows, &self.xt, &self.ut, &mut self.cw_newton);
+                self.layout
+                    .eval(qp, &self.xt, &self.ut, &mut self.cw_newton);
                 // Same pattern at the Newton point as in the model: φ equals the model along the
                 // whole step (each row's pattern is convex along a line), so the Newton point is
                 // the exact minimiser.
                 let same = self
-                    .rows
+                    .cw_newton
                     .iter()
-                    .zip(&self.cw_newton)
                     .zip(&self.lambda)
+                    .zip(&self.mu)
                     .zip(&self.active)
-                    .all(|(((row, &c), &l), &a)| side(c + l / row.mu, row.lo, row.hi) == a);
+                    .zip(self.lo.iter().zip(&self.hi))
+                    .all(|((((&c, &l), &mu), &a), (&lo, &hi))| side(c + l / mu, lo, hi) == a);
                 let tau = if same {
                     inner_done = true;
                     1.0
@@ -741,19 +605,20 @@ impl QpSolver for AlmSolver {
                     // m'(1) = 0 with m'' = d'Hd + Σ_active μ s², so f'(0) = −m'' − Σ_active μ s e₀.
                     let curv = self.curvature(qp, sol);
                     let mut g0 = -curv;
-                    for ((((row, &c), &cn), &l), &a) in self
-                        .rows
+                    for (((((&c, &cn), &l), &mu), &a), (&lo, &hi)) in self
+                        .cw
                         .iter()
-                        .zip(&self.cw)
                         .zip(&self.cw_newton)
                         .zip(&self.lambda)
+                        .zip(&self.mu)
                         .zip(&self.active)
+                        .zip(self.lo.iter().zip(&self.hi))
                     {
                         if a != 0 {
                             let s = cn - c;
-                            let v = c + l / row.mu;
-                            let e = v - v.clamp(row.lo, row.hi);
-                            g0 -= row.mu * s * (s + e);
+                            let v = c + l / mu;
+                            let e = v - v.clamp(lo, hi);
+                            g0 -= mu * s * (s + e);
                         }
                     }
                     match self.line_search(g0, curv) {
@@ -783,21 +648,21 @@ impl QpSolver for AlmSolver {
             // Multiplier update and the primal residual.
             outer += 1;
             let mut residual: f64 = 0.0;
-            for (((row, &c), l), prev) in self
-                .rows
+            for ((((mu, &c), l), prev), (&lo, &hi)) in self
+                .mu
                 .iter_mut()
                 .zip(&self.cw)
                 .zip(self.lambda.iter_mut())
                 .zip(self.residual_prev.iter_mut())
+                .zip(self.lo.iter().zip(&self.hi))
             {
-                let v = c + *l / row.mu;
-                let p = v.clamp(row.lo, row.hi);
+                let v = c + *l / *mu;
+                let p = v.clamp(lo, hi);
                 let r = (c - p).abs();
-                *l = row.mu * (v - p);
+                *l = *mu * (v - p);
                 residual = residual.max(r);
                 if r > st.eps_abs && r > st.residual_decrease * *prev {
-                    row.mu = (row.mu * st.penalty_growth)
-                        .min(st.penalty_max * row_weight(row.lo, row.hi));
+                    *mu = (*mu * st.penalty_growth).min(st.penalty_max * row_weight(lo, hi));
                 }
                 *prev = r;
             }

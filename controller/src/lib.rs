@@ -4,6 +4,7 @@
 //! Never touches a socket or reads a clock: time comes in through [`clock::Clock`].
 
 pub mod admm_solver;
+mod alm_rows;
 pub mod alm_solver;
 pub mod clarabel_solver;
 pub mod clock;

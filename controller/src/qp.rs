@@ -11,6 +11,31 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::dims::*;
 
+/// Whether every number passed to [`FiniteCheck::add`] is finite, in vectorisable passes: it
+/// accumulates v·0, which is 0 for a finite v and NaN for ±∞ or NaN (no overflow, no branch per
+/// entry), in eight independent lanes.
+#[derive(Default)]
+struct FiniteCheck([f64; 8]);
+
+impl FiniteCheck {
+    #[inline]
+    fn add(&mut self, s: &[f64]) {
+        let mut chunks = s.chunks_exact(8);
+        for c in &mut chunks {
+            for (a, v) in self.0.iter_mut().zip(c) {
+                *a += v * 0.0;
+            }
+        }
+        for (a, v) in self.0.iter_mut().zip(chunks.remainder()) {
+            *a += v * 0.0;
+        }
+    }
+
+    fn is_finite(&self) -> bool {
+        self.0.iter().all(|a| *a == 0.0)
+    }
+}
+
 /// Quadratic cost of stage k on (x_k, u_k).
 #[derive(Clone, Debug, PartialEq)]
 pub struct StageCost {
@@ -237,24 +262,24 @@ impl StageQp {
     /// Whether every number of the problem data that enters a solve is finite (bounds may be
     /// infinite).
     pub fn is_finite(&self) -> bool {
-        // A sum is finite iff every term is (NaN and ±∞ propagate; finite data this large
-        // would be as unusable): one vectorisable pass instead of a branch per entry.
-        let sum = |s: &[f64]| s.iter().sum::<f64>();
-        let mut total = sum(self.x0.as_slice())
-            + sum(self.terminal_q.as_slice())
-            + sum(self.terminal_qv.as_slice());
+        let mut acc = FiniteCheck::default();
+        acc.add(self.x0.as_slice());
+        acc.add(self.terminal_q.as_slice());
+        acc.add(self.terminal_qv.as_slice());
         for c in &self.cost {
-            total += sum(c.q.as_slice())
-                + sum(c.s.as_slice())
-                + sum(c.r.as_slice())
-                + sum(c.qv.as_slice())
-                + sum(c.rv.as_slice());
+            acc.add(c.q.as_slice());
+            acc.add(c.s.as_slice());
+            acc.add(c.r.as_slice());
+            acc.add(c.qv.as_slice());
+            acc.add(c.rv.as_slice());
         }
         for d in &self.dynamics {
-            total +=
-                d.dt + sum(d.a_om.as_slice()) + sum(d.b_om.as_slice()) + sum(d.c_om.as_slice());
+            acc.add(&[d.dt]);
+            acc.add(d.a_om.as_slice());
+            acc.add(d.b_om.as_slice());
+            acc.add(d.c_om.as_slice());
         }
-        total.is_finite()
+        acc.is_finite()
     }
 
     /// C_x'y of state k: the state-box and braking-row multipliers of `sol` mapped to x_k.
@@ -379,15 +404,18 @@ impl QpSolution {
 
     /// Whether every multiplier is finite.
     pub fn duals_finite(&self) -> bool {
-        let fin = |v: &[f64]| v.iter().all(|e| e.is_finite());
-        self.dual_u.iter().all(|v| fin(v.as_slice()))
-            && self.dual_x.iter().all(|v| fin(v.as_slice()))
-            && self.dual_brake.iter().all(|v| fin(v.as_slice()))
+        let mut acc = FiniteCheck::default();
+        self.dual_u.iter().for_each(|v| acc.add(v.as_slice()));
+        self.dual_x.iter().for_each(|v| acc.add(v.as_slice()));
+        self.dual_brake.iter().for_each(|v| acc.add(v.as_slice()));
+        acc.is_finite()
     }
 
-    /// Whether every entry is finite.
+    /// Whether every entry of x and u is finite.
     pub fn is_finite(&self) -> bool {
-        self.x.iter().all(|v| v.iter().all(|e| e.is_finite()))
-            && self.u.iter().all(|v| v.iter().all(|e| e.is_finite()))
+        let mut acc = FiniteCheck::default();
+        self.x.iter().for_each(|v| acc.add(v.as_slice()));
+        self.u.iter().for_each(|v| acc.add(v.as_slice()));
+        acc.is_finite()
     }
 }

@@ -213,10 +213,11 @@ impl<M: OutputModel> Mpmca<M> {
         let dt0 = self.config.cycle_time;
         let pred = input.reference_prediction;
         let last = pred.len() - 1;
+        let uniform = grid.is_uniform();
         for k in 0..grid.stages() {
             self.reference[k] = if k == 0 {
                 input.reference
-            } else if grid.is_uniform() {
+            } else if uniform {
                 pred[k.min(last)]
             } else {
                 let tau = grid.time[k] / dt0;

@@ -1,0 +1,319 @@
+//! The constraint rows of a [`StageQp`] in the fixed layout the ALM solver works on: every
+//! input bound, every state bound and every braking row, finite or not, as one flat array of
+//! rows, so the per-row passes of a Newton step are plain loops over contiguous `f64` arrays
+//! (no per-row dispatch, no row table). Layout for N stages:
+//!
+//! `[u_0 … u_{N−1} (NU rows each) | x_1 … x_N (NX rows each) | braking rows of x_1 … x_N (NB each)]`
+//!
+//! A row without a finite bound is inert: it is never outside its box, so it never enters the
+//! Hessian, the linear terms or the line search, and its multiplier stays 0. Row values are in
+//! the constraint's own units (m, rad, per s, per s², unit-norm braking rows).
+
+use nalgebra::SVector;
+
+use crate::dims::*;
+use crate::qp::{QpSolution, StageQp};
+use crate::riccati::HessianShift;
+
+/// Which constraint a row is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum RowKind {
+    /// Input `index` of stage `stage`.
+    Input,
+    /// State component `index` of stage `stage`.
+    State,
+    /// Braking row `index` of stage `stage`.
+    Brake,
+}
+
+/// A row's place in the QP.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct RowRef {
+    pub kind: RowKind,
+    pub stage: usize,
+    pub index: usize,
+}
+
+/// The row layout of a problem with `n` stages (see the module docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct RowLayout {
+    n: usize,
+}
+
+impl RowLayout {
+    /// The layout of `n` stages.
+    pub fn new(n: usize) -> Self {
+        Self { n }
+    }
+
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.n * (NU + NX + NB)
+    }
+
+    fn state_start(&self) -> usize {
+        self.n * NU
+    }
+
+    fn brake_start(&self) -> usize {
+        self.n * (NU + NX)
+    }
+
+    /// Where row `r` is.
+    pub fn decode(&self, r: usize) -> RowRef {
+        let (s, b) = (self.state_start(), self.brake_start());
+        if r < s {
+            RowRef {
+                kind: RowKind::Input,
+                stage: r / NU,
+                index: r % NU,
+            }
+        } else if r < b {
+            RowRef {
+                kind: RowKind::State,
+                stage: 1 + (r - s) / NX,
+                index: (r - s) % NX,
+            }
+        } else {
+            RowRef {
+                kind: RowKind::Brake,
+                stage: 1 + (r - b) / NB,
+                index: (r - b) % NB,
+            }
+        }
+    }
+
+    /// The bounds of every row; false if a pair is inverted or not a number (an empty box).
+    pub fn bounds(&self, qp: &StageQp, lo: &mut [f64], hi: &mut [f64]) -> bool {
+        let (s, b) = (self.state_start(), self.brake_start());
+        for k in 0..self.n {
+            lo[k * NU..(k + 1) * NU].copy_from_slice(qp.u_lo[k].as_slice());
+            hi[k * NU..(k + 1) * NU].copy_from_slice(qp.u_hi[k].as_slice());
+        }
+        for k in 1..=self.n {
+            let st = &qp.state[k];
+            let o = s + (k - 1) * NX;
+            lo[o..o + NX].copy_from_slice(st.lo.as_slice());
+            hi[o..o + NX].copy_from_slice(st.hi.as_slice());
+            let o = b + (k - 1) * NB;
+            for (j, row) in st.brake.iter().enumerate() {
+                lo[o + j] = f64::NEG_INFINITY;
+                hi[o + j] = row.upper;
+            }
+        }
+        // `!(lo <= hi)` also rejects NaN bounds.
+        lo.iter().zip(hi.iter()).all(|(l, h)| l <= h)
+    }
+
+    /// c'w of every row at (x, u).
+    pub fn eval(&self, qp: &StageQp, x: &[StateVector], u: &[InputVector], out: &mut [f64]) {
+        let (s, b) = (self.state_start(), self.brake_start());
+        for k in 0..self.n {
+            out[k * NU..(k + 1) * NU].copy_from_slice(u[k].as_slice());
+        }
+        for k in 1..=self.n {
+            let xk = &x[k];
+            let o = s + (k - 1) * NX;
+            out[o..o + NX].copy_from_slice(xk.as_slice());
+            let o = b + (k - 1) * NB;
+            for (row, v) in qp.state[k].brake.iter().zip(&mut out[o..o + NB]) {
+                *v = row.eval(xk);
+            }
+        }
+    }
+
+    /// c_r'w of row `r` at (x, u).
+    #[inline]
+    pub fn value(&self, qp: &StageQp, r: usize, x: &[StateVector], u: &[InputVector]) -> f64 {
+        let row = self.decode(r);
+        match row.kind {
+            RowKind::Input => u[row.stage][row.index],
+            RowKind::State => x[row.stage][row.index],
+            RowKind::Brake => qp.state[row.stage].brake[row.index].eval(&x[row.stage]),
+        }
+    }
+
+    /// Adds `scale`·c_r of row `r` to the linear terms (lin_x, lin_u).
+    pub fn add_row_to(
+        &self,
+        qp: &StageQp,
+        r: usize,
+        scale: f64,
+        lin_x: &mut [StateVector],
+        lin_u: &mut [InputVector],
+    ) {
+        let row = self.decode(r);
+        match row.kind {
+            RowKind::Input => lin_u[row.stage][row.index] += scale,
+            RowKind::State => lin_x[row.stage][row.index] += scale,
+            RowKind::Brake => {
+                let b = &qp.state[row.stage].brake[row.index];
+                lin_x[row.stage][b.axis] += scale * b.coef_q;
+                lin_x[row.stage][IV + b.axis] += scale * b.coef_v;
+            }
+        }
+    }
+
+    /// The multipliers of `sol` in row order (non-finite entries as 0).
+    pub fn gather_duals(&self, sol: &QpSolution, out: &mut [f64]) {
+        let (s, b) = (self.state_start(), self.brake_start());
+        for k in 0..self.n {
+            out[k * NU..(k + 1) * NU].copy_from_slice(sol.dual_u[k].as_slice());
+        }
+        for k in 1..=self.n {
+            let o = s + (k - 1) * NX;
+            out[o..o + NX].copy_from_slice(sol.dual_x[k].as_slice());
+            let o = b + (k - 1) * NB;
+            out[o..o + NB].copy_from_slice(sol.dual_brake[k].as_slice());
+        }
+        for v in out.iter_mut() {
+            if !v.is_finite() {
+                *v = 0.0;
+            }
+        }
+    }
+
+    /// The multipliers in row order back into `sol` (entry 0 of the state duals is zero).
+    pub fn scatter_duals(&self, lambda: &[f64], sol: &mut QpSolution) {
+        let (s, b) = (self.state_start(), self.brake_start());
+        for k in 0..self.n {
+            sol.dual_u[k] = InputVector::from_column_slice(&lambda[k * NU..(k + 1) * NU]);
+        }
+        sol.dual_x[0] = StateVector::zeros();
+        sol.dual_brake[0] = SVector::zeros();
+        for k in 1..=self.n {
+            let o = s + (k - 1) * NX;
+            sol.dual_x[k] = StateVector::from_column_slice(&lambda[o..o + NX]);
+            let o = b + (k - 1) * NB;
+            sol.dual_brake[k] = SVector::from_column_slice(&lambda[o..o + NB]);
+        }
+    }
+
+    /// Hessian shifts μ_r of the rows with `active[r] != 0` (zero elsewhere).
+    pub fn scatter_shift(&self, active: &[i8], mu: &[f64], shift: &mut HessianShift) {
+        let (s, b) = (self.state_start(), self.brake_start());
+        let pick = |r: usize| if active[r] != 0 { mu[r] } else { 0.0 };
+        for k in 0..self.n {
+            shift.u_diag[k] = InputVector::from_fn(|i, _| pick(k * NU + i));
+        }
+        shift.x_diag[0] = StateVector::zeros();
+        shift.brake_weight[0] = SVector::zeros();
+        for k in 1..=self.n {
+            let o = s + (k - 1) * NX;
+            shift.x_diag[k] = StateVector::from_fn(|i, _| pick(o + i));
+            let o = b + (k - 1) * NB;
+            shift.brake_weight[k] = SVector::from_fn(|i, _| pick(o + i));
+        }
+    }
+
+    /// Linear terms Σ_active (λ_r − μ_r·bound_r)·c_r (the bound on the side the row is out of).
+    pub fn scatter_linear(
+        &self,
+        qp: &StageQp,
+        rows: RowArrays<'_>,
+        lin_x: &mut [StateVector],
+        lin_u: &mut [InputVector],
+    ) {
+        let (s, b) = (self.state_start(), self.brake_start());
+        let coef = |r: usize| match rows.active[r] {
+            1 => rows.lambda[r] - rows.mu[r] * rows.hi[r],
+            -1 => rows.lambda[r] - rows.mu[r] * rows.lo[r],
+            _ => 0.0,
+        };
+        lin_x[0] = StateVector::zeros();
+        for k in 0..self.n {
+            lin_u[k] = InputVector::from_fn(|i, _| coef(k * NU + i));
+        }
+        for k in 1..=self.n {
+            let o = s + (k - 1) * NX;
+            let mut lx = StateVector::from_fn(|i, _| coef(o + i));
+            let o = b + (k - 1) * NB;
+            for (j, row) in qp.state[k].brake.iter().enumerate() {
+                if rows.active[o + j] != 0 {
+                    let c = coef(o + j);
+                    lx[row.axis] += c * row.coef_q;
+                    lx[IV + row.axis] += c * row.coef_v;
+                }
+            }
+            lin_x[k] = lx;
+        }
+    }
+}
+
+/// The per-row arrays that [`RowLayout::scatter_linear`] reads.
+#[derive(Clone, Copy)]
+pub(crate) struct RowArrays<'a> {
+    pub active: &'a [i8],
+    pub lambda: &'a [f64],
+    pub mu: &'a [f64],
+    pub lo: &'a [f64],
+    pub hi: &'a [f64],
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decode_inverts_the_layout() {
+        // Independent check: walk the layout in its documented order.
+        let n = 3;
+        let layout = RowLayout::new(n);
+        let mut r = 0;
+        for k in 0..n {
+            for i in 0..NU {
+                let row = layout.decode(r);
+                assert_eq!((row.kind, row.stage, row.index), (RowKind::Input, k, i));
+                r += 1;
+            }
+        }
+        for k in 1..=n {
+            for i in 0..NX {
+                let row = layout.decode(r);
+                assert_eq!((row.kind, row.stage, row.index), (RowKind::State, k, i));
+                r += 1;
+            }
+        }
+        for k in 1..=n {
+            for i in 0..NB {
+                let row = layout.decode(r);
+                assert_eq!((row.kind, row.stage, row.index), (RowKind::Brake, k, i));
+                r += 1;
+            }
+        }
+        assert_eq!(r, layout.len());
+    }
+
+    #[test]
+    fn eval_matches_value_and_duals_round_trip() {
+        let n = 2;
+        let layout = RowLayout::new(n);
+        let mut qp = StageQp::zeros(n);
+        qp.state[2].brake[3] = crate::qp::BrakeRow {
+            axis: 1,
+            coef_q: 0.6,
+            coef_v: 0.8,
+            upper: 1.0,
+        };
+        let mut sol = QpSolution::zeros(n);
+        for (k, x) in sol.x.iter_mut().enumerate() {
+            *x = StateVector::from_fn(|i, _| (k * 100 + i) as f64);
+        }
+        for (k, u) in sol.u.iter_mut().enumerate() {
+            *u = InputVector::from_fn(|i, _| -((k * 10 + i) as f64));
+        }
+        let mut out = vec![0.0; layout.len()];
+        layout.eval(&qp, &sol.x, &sol.u, &mut out);
+        for (r, v) in out.iter().enumerate() {
+            assert_eq!(*v, layout.value(&qp, r, &sol.x, &sol.u), "row {r}");
+        }
+        // The braking row: 0.6·q_1 + 0.8·q̇_1 of x_2 = 0.6·201 + 0.8·209.
+        let r = n * (NU + NX) + NB + 3;
+        assert!((out[r] - (0.6 * 201.0 + 0.8 * 209.0)).abs() < 1e-12);
+        let lambda: Vec<f64> = (0..layout.len()).map(|r| r as f64 * 0.5).collect();
+        layout.scatter_duals(&lambda, &mut sol);
+        let mut back = vec![0.0; layout.len()];
+        layout.gather_duals(&sol, &mut back);
+        assert_eq!(back, lambda);
+    }
+}
