@@ -339,6 +339,7 @@ pub fn mpmca_node_settings(
             mode: reference_mode(realtime),
             ..ReferenceLink::default()
         }),
+        ..MpmcaNodeSettings::default()
     }
 }
 

@@ -143,3 +143,70 @@ fn real_time_200_cycles_at_4ms_runs_every_cycle_and_measures_jitter() {
     assert_eq!(r.plant.server.foreign, 0);
     assert!(r.mpmca.receiver.accepted > 0);
 }
+
+#[test]
+fn mpmca_node_with_nothing_listening_gives_up_after_its_connect_timeout() {
+    // A loopback port that was bound and released: nothing answers the hellos there.
+    let silent = std::net::UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap();
+    let timeout = Duration::from_millis(300);
+    let node = MpmcaNode::bind(MpmcaNodeSettings {
+        client: ClientSettings {
+            peer: Some(silent),
+            ..ClientSettings::default()
+        },
+        connect_timeout: Some(timeout),
+        ..MpmcaNodeSettings::default()
+    })
+    .unwrap();
+    let t0 = std::time::Instant::now();
+    let err = node.run(&mut DummyController::default()).unwrap_err();
+    let waited = t0.elapsed();
+    assert!(
+        matches!(err, hil::runtime::NodeError::NoPeer(t) if t == timeout),
+        "{err}"
+    );
+    // It gave up at the timeout (one hello interval of 100 ms late at most), not never.
+    assert!(
+        waited >= timeout && waited < timeout + Duration::from_secs(2),
+        "{waited:?}"
+    );
+}
+
+#[test]
+fn mpmca_node_leaves_after_max_cycles_states() {
+    // The plant would run 50 cycles; the controller leaves after answering 20. The plant then
+    // sees late cycles up to its late limit (5, ServerSettings default) and stops.
+    let plant_node = PlantNode::bind(PlantNodeSettings {
+        pacing: Pacing::Lockstep {
+            reply_timeout: Duration::from_millis(50),
+        },
+        max_cycles: 50,
+        ..PlantNodeSettings::default()
+    })
+    .unwrap();
+    let plant_addr = plant_node.local_addr().unwrap();
+    let mpmca_node = MpmcaNode::bind(MpmcaNodeSettings {
+        client: ClientSettings {
+            peer: Some(plant_addr),
+            ..ClientSettings::default()
+        },
+        connect_timeout: Some(Duration::from_secs(5)),
+        max_cycles: Some(20),
+        ..MpmcaNodeSettings::default()
+    })
+    .unwrap();
+    let plant = thread::spawn(move || {
+        let mut p = DummyPlant::new(50);
+        plant_node.run(&mut p).unwrap()
+    });
+    let mut c = DummyController::default();
+    let r = mpmca_node.run(&mut c).unwrap();
+    assert_eq!(c.states, 20);
+    assert_eq!(r.client.replies, 20);
+    let p = plant.join().unwrap();
+    assert_eq!(p.server.fresh, 20);
+    assert!(p.stop.is_some(), "{p:?}");
+}

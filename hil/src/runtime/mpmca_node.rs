@@ -46,6 +46,13 @@ pub struct MpmcaNodeSettings {
     pub client: ClientSettings,
     /// Reference channel, if any.
     pub reference: Option<ReferenceLink>,
+    /// Longest wait for the plant's first state after the first hello; past it `run` returns
+    /// [`NodeError::NoPeer`]. Default `None`: keep saying hello until a plant answers.
+    pub connect_timeout: Option<Duration>,
+    /// States handed to the controller at most: the node ends right after its reply to the
+    /// last one (the controller's work is done; the plant sees it leave, as a silent
+    /// controller). Default `None`: until the plant ends the session or goes silent.
+    pub max_cycles: Option<u64>,
 }
 
 impl Default for MpmcaNodeSettings {
@@ -54,6 +61,8 @@ impl Default for MpmcaNodeSettings {
             bind: SocketAddr::from(([127, 0, 0, 1], 0)),
             client: ClientSettings::default(),
             reference: None,
+            connect_timeout: None,
+            max_cycles: None,
         }
     }
 }
@@ -114,16 +123,24 @@ impl MpmcaNode {
         }
     }
 
-    /// Run until the plant ends the session or goes silent for `idle_timeout`.
+    /// Run until the plant ends the session, goes silent for `idle_timeout`, or `max_cycles`
+    /// states are answered. Without any state within `connect_timeout`: [`NodeError::NoPeer`].
     pub fn run<C: MotionClient>(mut self, controller: &mut C) -> Result<MpmcaReport, NodeError> {
         let clock = WallClock::new();
         let mut client = RsiClient::new(self.settings.client);
         let mut first_ipoc: Option<u64> = None;
         let mut reference_timeouts = 0;
         let mut invalid_corrections = 0;
+        let mut answered = 0u64;
         client.connect(clock.now());
         let mut lost = false;
         loop {
+            if let Some(limit) = self.settings.connect_timeout {
+                // While connecting the client wakes at least every hello interval.
+                if client.stats().states == 0 && clock.now() >= limit {
+                    return Err(NodeError::NoPeer(limit));
+                }
+            }
             if let Some(t) = client.poll_transmit() {
                 self.motion.send(&t)?;
             }
@@ -154,8 +171,9 @@ impl MpmcaNode {
                         self.motion.send(&t)?;
                     }
                 }
+                answered += 1;
             }
-            if lost {
+            if lost || self.settings.max_cycles.is_some_and(|n| answered >= n) {
                 break;
             }
             let deadline = client.poll_timeout();
