@@ -196,10 +196,18 @@ fn errors_name_file_line_and_column() {
         &["identify", "--from-csv", f, "--truth", &truth],
         "truth.json: not an OscillationModel",
     );
-    // A remote CMS is not supported yet: a clear error, before any session runs.
+    // --cms: clear errors before any socket opens (tests/identify_remote.rs runs it).
     fails_with(
         &["identify", "--cms", "10.0.0.2:49152"],
-        "identifying a remote CMS is not supported yet",
+        "one RSI session identifies one axis; give --axis x, y or z",
+    );
+    fails_with(
+        &["identify", "--cms", "10.0.0.2", "--axis", "y"],
+        "--cms 10.0.0.2: not an RSI address (host:port)",
+    );
+    fails_with(
+        &["identify", "--realtime", "--axis", "y"],
+        "--realtime applies to --cms only",
     );
     fails_with(
         &["identify", "--from-csv", f, "--cms", "x"],

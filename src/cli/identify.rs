@@ -2,13 +2,17 @@
 //! multisine experiment (paper section 4.1): eq. (9) from cross spectra, eq. (10) fitted by
 //! minimising eq. (11), reported in Table 2's form, with a Bode plot like Fig. 3.
 //!
-//! Without `--from-csv` it excites each axis closed loop through the MPMCA against the emulator
-//! (`identify_closed_loop.rs`) and compares the identified poles with the configured mount
-//! modes; with `--from-csv` it reads a recording (format in `identify_csv.rs`). Both call
+//! Without `--from-csv` it excites each axis closed loop through the MPMCA (the experiment and
+//! the analysis of its record in `identify_experiment.rs`), against the in-process emulator
+//! (`identify_closed_loop.rs`, poles compared with the configured mount modes) or, with
+//! `--cms ADDR`, against a remote RSI endpoint (`identify_remote.rs`, mount unknown); with
+//! `--from-csv` it reads a recording (format in `identify_csv.rs`). All call
 //! `models::identification::identify_axis`.
 
-use super::identify_closed_loop::{identify_closed_loop, ClosedLoopAxis, ClosedLoopSettings};
+use super::identify_closed_loop::{identify_closed_loop, ClosedLoopAxis, MeasuredAlignment};
 use super::identify_csv::{read_recording, AxisRecord, AxisRequest, Recording};
+use super::identify_experiment::ClosedLoopSettings;
+use super::identify_remote::{identify_remote, EndpointClock, RemoteSettings};
 use anyhow::{bail, Context};
 use cuebench::plot::{bode, BodeCurve};
 use models::identification::{
@@ -45,9 +49,22 @@ pub struct Args {
     /// `identify-<timestamp>/` under DIR, default `runs`).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
-    /// Identify a remote CMS at this RSI address instead of the emulator (not supported yet).
+    /// Excite the RSI endpoint at ADDR (host:port: a `cuebench plant`, or the real machine)
+    /// instead of the in-process emulator: this process runs the MPMCA as its controller and
+    /// the vehicle. One RSI session per axis: give --axis x, y or z. Lockstep unless
+    /// --realtime: every cycle waits for its solve, so against a lockstep
+    /// `cuebench plant --scenario sum-of-sines-f<axis> --cycles N` (N is printed at the start)
+    /// the run is deterministic and gives the in-process result. The endpoint's mount is
+    /// unknown: the report has no comparison with a configured mode.
     #[arg(long, value_name = "ADDR")]
     cms: Option<String>,
+    /// With --cms: the endpoint paces the cycles on its clock (real machine,
+    /// `cuebench plant --realtime`); each solve gets 0.8 of a cycle.
+    #[arg(long)]
+    realtime: bool,
+    /// With --cms: longest wait for the endpoint's first state, s.
+    #[arg(long, default_value_t = 5.0)]
+    connect_timeout_s: f64,
     /// Closed loop: period of the multisine, s, rounded to whole 12 ms cycles (default: the
     /// scenario's, 20 s).
     #[arg(long)]
@@ -71,9 +88,12 @@ pub struct Args {
     /// Samples skipped before the first analysed period (default: one period).
     #[arg(long)]
     lead_in_samples: Option<usize>,
-    /// Known delay of f^m behind f^e in the recording, s, removed before the fit.
-    #[arg(long, default_value_t = 0.0)]
-    measured_delay_s: f64,
+    /// Known delay of f^m behind f^e, s. --from-csv: in the recording, removed before the fit
+    /// (default 0). --cms: the endpoint's delay between a command and its measured effect
+    /// beyond the protocol's one cycle (default: the scenario's [plant] transport_delay_s,
+    /// 0.048 s, which `cuebench plant` emulates).
+    #[arg(long)]
+    measured_delay_s: Option<f64>,
     /// Lines are the bins of the reference above this power ratio to the strongest bin.
     #[arg(long, default_value_t = 1e-4)]
     line_threshold: f64,
@@ -88,7 +108,21 @@ struct Report {
     lead_in_samples: usize,
     axes: Vec<AxisReport>,
     plots: Vec<String>,
+    /// --cms: the remote endpoint the record came from.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    endpoint: Option<EndpointReport>,
 }
+
+#[derive(serde::Serialize)]
+struct EndpointReport {
+    address: String,
+    clock: EndpointClock,
+    /// Why there is no `mount` comparison.
+    mount: &'static str,
+}
+
+const UNKNOWN_MOUNT: &str = "unknown here (remote endpoint): no comparison with a configured \
+     mode; --truth FILE compares with a model";
 
 #[derive(serde::Serialize)]
 struct AxisReport {
@@ -108,9 +142,13 @@ struct AxisReport {
     lines: Vec<BlaLine>,
     configured: Option<OscillationAxis>,
     errors: Option<AxisErrors>,
-    /// Closed loop: the emulator's configured mount mode and the identified poles against it.
+    /// Closed loop: the emulator's configured mount mode and the identified poles against it
+    /// (absent against a remote endpoint).
     #[serde(skip_serializing_if = "Option::is_none")]
     mount: Option<MountComparison>,
+    /// Closed loop: how f^m was aligned to the command that produced it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    alignment: Option<MeasuredAlignment>,
 }
 
 #[derive(serde::Serialize)]
@@ -136,6 +174,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     if args.cms.is_some() {
         bail!("--cms and --from-csv exclude each other");
+    }
+    if args.realtime {
+        bail!("--realtime applies to --cms only");
     }
     if !(args.line_threshold > 0.0 && args.line_threshold < 1.0) {
         bail!(
@@ -165,7 +206,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             lines: LineSelection::Detect {
                 relative_threshold: args.line_threshold,
             },
-            measured_delay_s: args.measured_delay_s,
+            measured_delay_s: args.measured_delay_s.unwrap_or(0.0),
             fit: FitSettings::default(),
         };
         let om = identify_axis(&input)
@@ -184,6 +225,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         lead_in_samples: layout.lead_in_samples,
         axes,
         plots: Vec::new(),
+        endpoint: None,
     };
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
@@ -205,14 +247,43 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Closed loop against the emulator: one sum-of-sines session per axis.
-fn run_closed_loop(args: &Args) -> anyhow::Result<()> {
-    if let Some(addr) = &args.cms {
-        bail!(
-            "--cms {addr}: identifying a remote CMS is not supported yet; record f̂, f^e and f^m \
-             there and use --from-csv, or omit --cms to identify the emulator"
-        );
+/// The remote endpoint of `--cms`, checked (`None`: the in-process emulator).
+fn remote_settings(args: &Args) -> anyhow::Result<Option<RemoteSettings>> {
+    let Some(address) = &args.cms else {
+        if args.realtime {
+            bail!("--realtime applies to --cms only (the in-process emulator runs in lockstep)");
+        }
+        if args.measured_delay_s.is_some() {
+            bail!(
+                "--measured-delay-s applies to --cms and --from-csv only (the in-process \
+                 session aligns f^m itself)"
+            );
+        }
+        return Ok(None);
+    };
+    if args.axis == AxisArg::All {
+        bail!("--cms {address}: one RSI session identifies one axis; give --axis x, y or z");
     }
+    let t = args.connect_timeout_s;
+    if !(t.is_finite() && t > 0.0 && t <= 3600.0) {
+        bail!("--connect-timeout-s must lie in (0, 3600] s, got {t}");
+    }
+    Ok(Some(RemoteSettings {
+        address: address.clone(),
+        connect_timeout: std::time::Duration::from_secs_f64(t),
+        measured_delay_s: args.measured_delay_s,
+        clock: if args.realtime {
+            EndpointClock::RealTime
+        } else {
+            EndpointClock::Lockstep
+        },
+    }))
+}
+
+/// Closed loop: one sum-of-sines session per axis, against the in-process emulator or the
+/// remote endpoint of `--cms`.
+fn run_closed_loop(args: &Args) -> anyhow::Result<()> {
+    let remote = remote_settings(args)?;
     let axes: Vec<char> = match args.axis {
         AxisArg::X => vec!['x'],
         AxisArg::Y => vec!['y'],
@@ -226,14 +297,12 @@ fn run_closed_loop(args: &Args) -> anyhow::Result<()> {
     };
     let truth = args.truth.as_deref().map(load_truth).transpose()?;
     let parent = args.out.clone().unwrap_or_else(|| PathBuf::from("runs"));
-    let folder = cuebench::run_folder::RunFolder::create(
-        &parent,
-        "identify",
-        &cuebench::run_folder::utc_timestamp(std::time::SystemTime::now()),
-    )?;
+    // The parent is checked now, before the sessions run.
+    std::fs::create_dir_all(&parent)
+        .with_context(|| format!("cannot create run folder parent {}", parent.display()))?;
+    let started = cuebench::run_folder::utc_timestamp(std::time::SystemTime::now());
     let mut results: Vec<ClosedLoopAxis> = Vec::new();
     for &axis in &axes {
-        eprintln!("identify f{axis}: sum-of-sines session (MPMCA without OM, emulated plant)");
         let step = std::sync::atomic::AtomicU64::new(0);
         let progress = Box::new(move |k: u64, total: u64| {
             let pct = 10 * k / total.max(1);
@@ -242,17 +311,44 @@ fn run_closed_loop(args: &Args) -> anyhow::Result<()> {
                 eprintln!("  f{axis}: {k}/{total} cycles");
             }
         });
-        let r = identify_closed_loop(axis, &settings, progress)?;
+        let r = match &remote {
+            None => {
+                eprintln!(
+                    "identify f{axis}: sum-of-sines session (MPMCA without OM, emulated plant)"
+                );
+                identify_closed_loop(axis, &settings, progress)?
+            }
+            Some(remote) => {
+                let cycles = super::identify_remote::planned_cycles(axis, &settings, remote)?;
+                let clock = match remote.clock {
+                    EndpointClock::Lockstep => "lockstep",
+                    EndpointClock::RealTime => "real time",
+                };
+                eprintln!(
+                    "identify f{axis}: sum-of-sines session, MPMCA without OM against the RSI \
+                     endpoint {} ({clock}), {cycles} cycles (a lockstep emulator: cuebench \
+                     plant --scenario sum-of-sines-f{axis} --cycles {cycles})",
+                    remote.address
+                );
+                identify_remote(axis, &settings, remote, progress)?
+            }
+        };
         eprintln!(
             "  f{axis}: done in {:.1} s wall, cost(11) {:.2e}",
             r.wall_time_s, r.om.fit.cost
         );
         results.push(r);
     }
+    // Created once the sessions succeeded: a failed run leaves no empty folder.
+    let folder = cuebench::run_folder::RunFolder::create(&parent, "identify", &started)?;
     let first = &results[0];
     let mut report = Report {
         file: format!(
-            "emulator, closed loop ({})",
+            "{}, closed loop ({})",
+            remote.as_ref().map_or("emulator".to_string(), |r| format!(
+                "RSI endpoint {}",
+                r.address
+            )),
             results
                 .iter()
                 .map(|r| r.scenario.as_str())
@@ -265,6 +361,11 @@ fn run_closed_loop(args: &Args) -> anyhow::Result<()> {
         lead_in_samples: first.layout.lead_in_samples,
         axes: Vec::new(),
         plots: Vec::new(),
+        endpoint: remote.as_ref().map(|r| EndpointReport {
+            address: r.address.clone(),
+            clock: r.clock,
+            mount: UNKNOWN_MOUNT,
+        }),
     };
     for r in &results {
         let configured = truth.as_ref().map(|t| *axis_of(t, r.axis));
@@ -275,7 +376,8 @@ fn run_closed_loop(args: &Args) -> anyhow::Result<()> {
             measured: Vec::new(),
         };
         let mut a = axis_report(&rec, &r.om, configured);
-        a.mount = Some(mount_comparison(&r.om, &r.mount));
+        a.mount = r.mount.as_ref().map(|m| mount_comparison(&r.om, m));
+        a.alignment = Some(r.alignment);
         report.axes.push(a);
         let p = folder.file(&format!("bode_{}.png", r.axis));
         write_bode(&p, r.axis, &r.om, configured.as_ref())?;
@@ -366,6 +468,7 @@ fn axis_report(
         lines: om.estimate.lines.clone(),
         configured,
         mount: None,
+        alignment: None,
         errors: configured.map(|t| AxisErrors {
             pole_omega_relative: got.poles.omega / t.poles.omega - 1.0,
             pole_zeta_absolute: got.poles.zeta - t.poles.zeta,
@@ -410,6 +513,9 @@ fn print_table(r: &Report) {
             a.lines.len(),
             a.periods
         );
+        if let (None, Some(e)) = (&a.mount, &r.endpoint) {
+            println!("     endpoint mount {}", e.mount);
+        }
         if let Some(m) = &a.mount {
             println!(
                 "     emulator mount: ω {:.2} rad/s, ζ {:.3}; identified poles ω {:+.2} %, ζ {:+.4} \

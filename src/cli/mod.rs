@@ -13,6 +13,8 @@ pub mod experiment_prediction;
 pub mod identify;
 mod identify_closed_loop;
 mod identify_csv;
+mod identify_experiment;
+mod identify_remote;
 pub mod node_mpmca;
 pub mod node_plant;
 pub mod node_vehicle;

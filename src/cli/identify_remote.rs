@@ -1,0 +1,314 @@
+//! `cuebench identify --cms ADDR`: the axis's experiment (`identify_experiment.rs`) against a
+//! remote RSI endpoint (`cuebench plant`, or the real machine) instead of the in-process plant.
+//! This process is the endpoint's controller: the MPMCA node (`hil::runtime::MpmcaNode` with
+//! `cuebench::nodes::CueingClient`, as `cuebench mpmca`) says hello to ADDR and answers its
+//! states, and pulls its references from the vehicle node in a thread of this process on
+//! loopback, so the references follow the endpoint's clock (IPOC).
+//!
+//! Alignment: the IMU sample of the motion commanded in cycle k arrives with the state of cycle
+//! k + 1 + d/dt, where d is the endpoint's delay between command and measurement (the
+//! emulator's `[plant] transport_delay_s`). The record is shifted by those whole cycles with
+//! the session's `align_measurements`, exactly as `run_session` does in process, and a
+//! fractional rest of d is removed in the frequency domain before the fit.
+
+use std::net::{SocketAddr, ToSocketAddrs};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use anyhow::{bail, Context};
+use cuebench::nodes::cueing_client::RecordSink;
+use cuebench::run_folder::CycleRecord;
+use cuebench::scenario::ClockMode;
+use cuebench::session::{
+    align_measurements, build_controller, build_vehicle_source, mpmca_node_settings,
+    neutral_position, vehicle_node_settings, SessionParts,
+};
+use hil::rsi::ClientSettings;
+use hil::runtime::{MpmcaNode, NodeError, VehicleNode};
+
+use super::identify_closed_loop::{ClosedLoopAxis, MeasuredAlignment};
+use super::identify_experiment::{AxisExperiment, ClosedLoopSettings};
+
+/// Who paces the cycles of the remote session.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EndpointClock {
+    /// The endpoint waits for every reply (`cuebench plant` without `--realtime`): each solve
+    /// takes the time it needs (no budget) and the run is deterministic.
+    Lockstep,
+    /// The endpoint sends a state every cycle on its own clock (the real machine,
+    /// `cuebench plant --realtime`): each solve gets 0.8 of a cycle, and the session is lost
+    /// after 1 s without a state.
+    RealTime,
+}
+
+/// How to reach the remote endpoint and what is known about it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RemoteSettings {
+    /// The endpoint's RSI address as given (`host:port`).
+    pub address: String,
+    /// Longest wait for the endpoint's first state after the first hello. CLI default 5 s.
+    pub connect_timeout: Duration,
+    /// Delay of the endpoint's measured f^m behind the command beyond the protocol's one cycle,
+    /// s (≥ 0). `None`: the scenario's `[plant] transport_delay_s` (0.048 s by default), which
+    /// is what `cuebench plant` emulates with the same scenario.
+    pub measured_delay_s: Option<f64>,
+    /// Lockstep (default) or real time.
+    pub clock: EndpointClock,
+}
+
+/// The endpoint's first resolved address, or an error naming the address and the reason.
+pub fn resolve_endpoint(address: &str) -> anyhow::Result<SocketAddr> {
+    let mut found = address
+        .to_socket_addrs()
+        .with_context(|| format!("--cms {address}: not an RSI address (host:port)"))?;
+    found
+        .next()
+        .with_context(|| format!("--cms {address}: the name resolves to no address"))
+}
+
+/// Where the motion socket binds to reach `peer`: loopback for a loopback peer, every
+/// interface otherwise (a socket bound to 127.0.0.1 cannot send to another machine).
+fn bind_address_for(peer: SocketAddr) -> SocketAddr {
+    match (peer.is_ipv4(), peer.ip().is_loopback()) {
+        (true, true) => SocketAddr::from(([127, 0, 0, 1], 0)),
+        (true, false) => SocketAddr::from(([0, 0, 0, 0], 0)),
+        (false, true) => SocketAddr::from((std::net::Ipv6Addr::LOCALHOST, 0)),
+        (false, false) => SocketAddr::from((std::net::Ipv6Addr::UNSPECIFIED, 0)),
+    }
+}
+
+/// The cycles the remote session of `experiment` needs with f^m `lag_cycles` behind: the
+/// in-process session's count, or more when the lag does not fit its margin.
+pub fn remote_cycles(experiment: &AxisExperiment, lag_cycles: usize) -> u64 {
+    experiment
+        .cycles()
+        .max((experiment.samples() + lag_cycles) as u64)
+}
+
+/// f^m's whole-cycle lag (one protocol cycle + the delay's whole cycles) and the rest of the
+/// delay, s, for a delay of `delay_s` at cycles of `dt` s.
+pub fn alignment_for(delay_s: f64, dt: f64) -> anyhow::Result<MeasuredAlignment> {
+    if !(delay_s.is_finite() && delay_s >= 0.0) {
+        bail!("--measured-delay-s must be a finite delay ≥ 0 s, got {delay_s}");
+    }
+    let whole = (delay_s / dt).round();
+    let rest = delay_s - whole * dt;
+    Ok(MeasuredAlignment {
+        lag_cycles: whole as usize + 1,
+        // Round-off of a whole-cycle delay (0.048 − 4 × 0.012) is no delay.
+        residual_delay_s: if rest.abs() < 1e-12 { 0.0 } else { rest },
+    })
+}
+
+/// Everything a remote run of one axis needs, checked before any socket opens.
+struct RemotePlan {
+    peer: SocketAddr,
+    experiment: AxisExperiment,
+    parts: SessionParts,
+    alignment: MeasuredAlignment,
+    cycles: u64,
+}
+
+fn plan(
+    axis: char,
+    settings: &ClosedLoopSettings,
+    remote: &RemoteSettings,
+) -> anyhow::Result<RemotePlan> {
+    let peer = resolve_endpoint(&remote.address)?;
+    let mut experiment = AxisExperiment::new(axis, settings)?;
+    if remote.clock == EndpointClock::RealTime {
+        // The controller's solve budget (0.8 cycle) follows the scenario's clock.
+        experiment.scenario.clock.mode = ClockMode::Realtime;
+    }
+    let parts = SessionParts::from_scenario(&experiment.scenario)?;
+    let delay = remote
+        .measured_delay_s
+        .unwrap_or(parts.plant.transport_delay_s);
+    let alignment = alignment_for(delay, experiment.sample_time_s())?;
+    let cycles = remote_cycles(&experiment, alignment.lag_cycles);
+    Ok(RemotePlan {
+        peer,
+        experiment,
+        parts,
+        alignment,
+        cycles,
+    })
+}
+
+/// The cycles the remote run of `axis` will ask the endpoint for (a lockstep `cuebench plant`
+/// should run exactly this many: `--cycles`).
+pub fn planned_cycles(
+    axis: char,
+    settings: &ClosedLoopSettings,
+    remote: &RemoteSettings,
+) -> anyhow::Result<u64> {
+    Ok(plan(axis, settings, remote)?.cycles)
+}
+
+/// Runs the sum-of-sines excitation of `axis` against the endpoint of `remote` and identifies
+/// its OM (mount unknown: `mount` is `None`); `progress` gets the cycles done and the total.
+pub fn identify_remote(
+    axis: char,
+    settings: &ClosedLoopSettings,
+    remote: &RemoteSettings,
+    progress: Box<dyn Fn(u64, u64) + Send>,
+) -> anyhow::Result<ClosedLoopAxis> {
+    let address = &remote.address;
+    let RemotePlan {
+        peer,
+        experiment,
+        parts,
+        alignment,
+        cycles,
+    } = plan(axis, settings, remote)?;
+    let realtime = remote.clock == EndpointClock::RealTime;
+    let scenario = &experiment.scenario;
+    let dt = experiment.sample_time_s();
+
+    let records: Arc<Mutex<Vec<CycleRecord>>> =
+        Arc::new(Mutex::new(Vec::with_capacity(cycles as usize)));
+    let sink_records = Arc::clone(&records);
+    let sink: RecordSink = Box::new(move |r: &CycleRecord| {
+        if let Ok(mut v) = sink_records.lock() {
+            v.push(*r);
+            progress(v.len() as u64, cycles);
+        }
+    });
+    // The controller starts from the neutral pose; the first state resets it to the
+    // endpoint's measured position (as `cuebench mpmca`).
+    let mut client = build_controller(scenario, &parts, neutral_position(&parts.mpc), sink)?;
+    let loopback = SocketAddr::from(([127, 0, 0, 1], 0));
+    // References are always pulled by plant time from the vehicle here, in either clock.
+    let mut node_settings = mpmca_node_settings(bind_address_for(peer), peer, loopback, false);
+    if realtime {
+        node_settings.client.idle_timeout = ClientSettings::default().idle_timeout;
+    }
+    node_settings.connect_timeout = Some(remote.connect_timeout);
+    node_settings.max_cycles = Some(cycles);
+    let node = MpmcaNode::bind(node_settings)
+        .with_context(|| format!("--cms {address}: binding the MPMCA node's sockets"))?;
+    let reference_addr = node
+        .reference_addr()
+        .context("the MPMCA node's reference socket")?
+        .context("the MPMCA node has no reference socket")?;
+    let mut source = build_vehicle_source(scenario, dt, cycles)?;
+    let vehicle = VehicleNode::bind(vehicle_node_settings(reference_addr, cycles, false))
+        .context("binding the vehicle node")?;
+    // Not joined: after the MPMCA node leaves, the vehicle ends by itself (2 s after its last
+    // pull, or after its patience when no state ever came); its references are checked
+    // through the MPMCA node's pull timeouts below.
+    std::thread::spawn(move || vehicle.run(&mut source));
+
+    let t0 = Instant::now();
+    let report = node.run(&mut client).map_err(|e| match e {
+        NodeError::NoPeer(t) => anyhow::anyhow!(
+            "--cms {address} ({peer}): no RSI state from the endpoint within {:.1} s of the \
+             first hello (nothing listening there, not an RSI plant, or it serves another \
+             controller)",
+            t.as_secs_f64()
+        ),
+        e => anyhow::anyhow!("--cms {address} ({peer}): {e}"),
+    })?;
+    let wall_time_s = t0.elapsed().as_secs_f64();
+    drop(client);
+    let mut records = Arc::try_unwrap(records)
+        .map_err(|_| anyhow::anyhow!("records still shared"))?
+        .into_inner()
+        .map_err(|_| anyhow::anyhow!("records poisoned"))?;
+    if report.reference_timeouts > 0 {
+        bail!(
+            "--cms {address}: {} cycles went without their reference from the vehicle node",
+            report.reference_timeouts
+        );
+    }
+    let needed = experiment.samples() + alignment.lag_cycles;
+    if records.len() < needed {
+        let late = records.last().map_or(0, |r| r.late_count);
+        let hint = if late > 0 {
+            format!(
+                "it counted {late} late replies: the controller was too slow for its clock \
+                 (real time needs a release build)"
+            )
+        } else {
+            format!("a lockstep `cuebench plant` needs --cycles {cycles} or more")
+        };
+        bail!(
+            "--cms {address}: the endpoint ended the session after {} of {cycles} cycles \
+             ({needed} needed); {hint}",
+            records.len()
+        );
+    }
+    if let Some(late) = records[..needed].last().map(|r| r.late_count) {
+        if late > 0 {
+            eprintln!(
+                "  f{axis}: the endpoint counted {late} late replies (it held the previous \
+                 command on those cycles)"
+            );
+        }
+    }
+    align_measurements(&mut records, alignment.lag_cycles);
+    let source = format!("RSI endpoint {address}, {}", scenario.name);
+    let om = experiment.identify(&records, alignment.residual_delay_s, &source)?;
+    Ok(ClosedLoopAxis {
+        axis,
+        scenario: scenario.name.clone(),
+        layout: experiment.layout,
+        sample_time_s: dt,
+        samples: experiment.samples(),
+        om,
+        mount: None,
+        alignment,
+        wall_time_s,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn alignment_splits_the_delay_into_whole_cycles_and_a_rest() {
+        // The emulator's default transport delay, 48 ms = 4 cycles of 12 ms: the session's
+        // lag round(0.048 / 0.012) + 1 = 5 (session.rs), no rest.
+        let a = alignment_for(0.048, 0.012).unwrap();
+        assert_eq!(a.lag_cycles, 5);
+        assert_eq!(a.residual_delay_s, 0.0);
+        // 50 ms: 4 whole cycles + 2 ms.
+        let a = alignment_for(0.050, 0.012).unwrap();
+        assert_eq!(a.lag_cycles, 5);
+        assert!((a.residual_delay_s - 0.002).abs() < 1e-12);
+        // 55 ms rounds to 5 cycles, −5 ms rest.
+        let a = alignment_for(0.055, 0.012).unwrap();
+        assert_eq!(a.lag_cycles, 6);
+        assert!((a.residual_delay_s + 0.005).abs() < 1e-12);
+        assert!(alignment_for(-0.01, 0.012).is_err());
+        assert!(alignment_for(f64::NAN, 0.012).is_err());
+    }
+
+    #[test]
+    fn a_bad_address_is_an_error_naming_it() {
+        let e = resolve_endpoint("no-port-here").unwrap_err();
+        assert!(format!("{e:#}").contains("--cms no-port-here"), "{e:#}");
+        let e = resolve_endpoint("127.0.0.1:99999").unwrap_err();
+        assert!(format!("{e:#}").contains("127.0.0.1:99999"), "{e:#}");
+        assert_eq!(
+            resolve_endpoint("127.0.0.1:49152").unwrap(),
+            SocketAddr::from(([127, 0, 0, 1], 49152))
+        );
+    }
+
+    #[test]
+    fn remote_sessions_cover_the_lag() {
+        // 1.5 s period → 125 cycles; 375 analysed + the in-process margin of 8 = 383 cycles;
+        // a lag of 20 cycles needs 395.
+        let s = ClosedLoopSettings {
+            period_s: Some(1.5),
+            periods: 2,
+            line_count: Some(8),
+        };
+        let e = AxisExperiment::new('y', &s).unwrap();
+        assert_eq!(remote_cycles(&e, 5), 383);
+        assert_eq!(remote_cycles(&e, 20), 395);
+    }
+}

@@ -1,0 +1,176 @@
+//! End-to-end: `cuebench identify --cms ADDR` against the emulator served over RSI by
+//! `cuebench plant` (a second process on a loopback port), with the short experiment of
+//! tests/identify_closed_loop.rs (1.5 s period, 8 lines, one lead-in + two analysed periods);
+//! and the error when nothing listens at ADDR.
+
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn cuebench() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_cuebench"))
+}
+
+/// The short lateral experiment, plus `extra` arguments.
+fn identify(out: &std::path::Path, extra: &[&str]) -> Output {
+    let mut c = cuebench();
+    c.args([
+        "identify",
+        "--axis",
+        "y",
+        "--period-s",
+        "1.5",
+        "--line-count",
+        "8",
+    ]);
+    c.args(["--json", "--out", out.to_str().unwrap()]);
+    c.args(extra);
+    c.output().expect("run cuebench identify")
+}
+
+/// `cuebench plant` on an ephemeral loopback port, and the address it printed.
+fn start_plant(cycles: u64) -> (Child, String) {
+    let mut plant = cuebench()
+        .args([
+            "plant",
+            "--listen",
+            "127.0.0.1:0",
+            "--scenario",
+            "sum-of-sines-fy",
+        ])
+        .args(["--cycles", &cycles.to_string()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start cuebench plant");
+    let mut line = String::new();
+    let mut stderr = BufReader::new(plant.stderr.take().unwrap());
+    stderr.read_line(&mut line).unwrap();
+    // Keep reading, so a later message on the plant's stderr never meets a closed pipe.
+    std::thread::spawn(move || std::io::copy(&mut stderr, &mut std::io::sink()));
+    let addr = line
+        .trim()
+        .strip_prefix("plant: listening on ")
+        .unwrap_or_else(|| panic!("plant said {line:?}"))
+        .to_string();
+    (plant, addr)
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON report")
+}
+
+#[test]
+fn remote_lateral_identification_finds_the_emulator_mount_mode() {
+    let dir = std::env::temp_dir().join(format!("cuebench-idrm-{}", std::process::id()));
+    // 3 × 125 analysed cycles + the 8-cycle margin for f^m's lag (what identify prints and
+    // asks for; identify_remote.rs `remote_cycles`).
+    let (plant, addr) = start_plant(383);
+    let remote = identify(&dir.join("remote"), &["--cms", &addr]);
+    let plant = plant.wait_with_output().unwrap();
+    let v = json(&remote);
+    let plant_out = String::from_utf8_lossy(&plant.stdout);
+    assert!(plant.status.success(), "{plant_out}");
+    // Lockstep: the plant got a fresh reply every cycle.
+    assert!(
+        plant_out.contains("383 cycles, 383 fresh, 0 late"),
+        "{plant_out}"
+    );
+
+    let a = &v["axes"][0];
+    assert_eq!(a["axis"], "y");
+    assert_eq!(a["lines"].as_array().unwrap().len(), 8);
+    assert_eq!(a["periods"], 2);
+    assert_eq!(v["samples_per_period"], 125);
+    // Truth: the emulator's lateral mount mode, 21.1 rad/s, ζ 0.06 (plant MountConfig default,
+    // DESIGN.md §4; `cuebench plant --scenario sum-of-sines-fy` keeps it). Same bounds as the
+    // in-process test for this short record: ω within 5 %, ζ within 0.03.
+    let w = a["poles"]["omega"].as_f64().unwrap();
+    let z = a["poles"]["zeta"].as_f64().unwrap();
+    eprintln!("remote: ω = {w} rad/s, ζ = {z}");
+    assert!((w / 21.1 - 1.0).abs() < 0.05, "ω = {w}");
+    assert!((z - 0.06).abs() < 0.03, "ζ = {z}");
+    // The endpoint's mount is unknown to identify: no comparison, and the report says so.
+    assert!(a.get("mount").is_none(), "{a}");
+    assert_eq!(v["endpoint"]["address"], addr.as_str());
+    assert_eq!(v["endpoint"]["clock"], "lockstep");
+    assert!(v["endpoint"]["mount"].as_str().unwrap().contains("unknown"));
+    // f^m shifted by 1 protocol cycle + 48 ms / 12 ms of transport delay, as run_session does.
+    assert_eq!(a["alignment"]["lag_cycles"], 5);
+    assert_eq!(a["alignment"]["residual_delay_s"], 0.0);
+    let plots: Vec<&str> = v["plots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p.as_str().unwrap())
+        .collect();
+    assert!(plots.iter().any(|p| p.ends_with("bode_y.png")));
+    assert!(plots.iter().any(|p| p.ends_with("identify.json")));
+    for p in &plots {
+        assert!(std::path::Path::new(p).is_file(), "{p} missing");
+    }
+
+    // Lockstep against our plant is the in-process session over two processes: the same
+    // record, so the same fit to the last bit (independent computation: the in-process path).
+    let local = json(&identify(&dir.join("local"), &[]));
+    let b = &local["axes"][0];
+    for key in ["coefficients", "poles", "zeros", "cost_eq11", "lines"] {
+        assert_eq!(a[key], b[key], "{key} differs between --cms and in process");
+    }
+    assert_eq!(b["alignment"], a["alignment"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn nothing_listening_at_the_address_is_a_clear_error_within_the_connect_timeout() {
+    // A loopback port that was bound and released: nothing answers there.
+    let addr = std::net::UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .to_string();
+    let dir = std::env::temp_dir().join(format!("cuebench-idrm-none-{}", std::process::id()));
+    let mut child = cuebench()
+        .args([
+            "identify",
+            "--axis",
+            "y",
+            "--period-s",
+            "1.5",
+            "--line-count",
+            "8",
+        ])
+        .args(["--cms", &addr, "--out", dir.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run cuebench identify");
+    // A hang guard, not a speed measurement: the default connect timeout is 5 s; before it
+    // existed the MPMCA node said hello forever.
+    let t0 = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if t0.elapsed() > Duration::from_secs(60) {
+            let _ = child.kill();
+            panic!("identify --cms {addr} still waiting after 60 s");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let out = child.wait_with_output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(&format!("--cms {addr}"))
+            && err.contains("no RSI state from the endpoint within 5.0 s"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    // A failed run leaves no run folder behind.
+    let left: Vec<_> = std::fs::read_dir(&dir).map_or(Vec::new(), |d| d.collect());
+    assert!(left.is_empty(), "{left:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
