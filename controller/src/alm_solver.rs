@@ -59,6 +59,10 @@ pub struct AlmSettings {
     /// Newton steps with a low-rank correction in one subproblem before the Hessian is
     /// factorised again.
     pub max_corrected_steps: usize,
+    /// Warm start of the penalties: each row starts at max(initial, `penalty_memory`·μ of the
+    /// same row at the end of the previous solve) when the previous problem had the same rows
+    /// (the receding-horizon successor); 0 starts every solve from the initial penalties.
+    pub penalty_memory: f64,
 }
 
 impl Default for AlmSettings {
@@ -73,6 +77,7 @@ impl Default for AlmSettings {
             max_iterations: 60,
             max_outer_iterations: 30,
             max_corrected_steps: 4,
+            penalty_memory: 0.0,
         }
     }
 }
@@ -119,6 +124,8 @@ pub struct AlmSolver {
     hi: Vec<f64>,
     mu: Vec<f64>,
     lambda: Vec<f64>,
+    /// λ_i/μ_i (changes only with the multipliers and penalties).
+    lambda_mu: Vec<f64>,
     /// c_i'w at the current iterate.
     cw: Vec<f64>,
     /// c_i'w at the Newton point.
@@ -159,6 +166,7 @@ impl AlmSolver {
             hi: Vec::new(),
             mu: Vec::new(),
             lambda: Vec::new(),
+            lambda_mu: Vec::new(),
             cw: Vec::new(),
             cw_newton: Vec::new(),
             active_factored: Vec::new(),
@@ -203,6 +211,7 @@ impl AlmSolver {
     /// from `sol`; false if a bound pair is inverted (an empty box: infeasible).
     fn collect_rows(&mut self, qp: &StageQp, sol: &QpSolution) -> bool {
         let mu0 = self.settings.penalty;
+        let previous = self.layout;
         self.layout = RowLayout::new(qp.stages());
         let m = self.layout.len();
         for v in [
@@ -210,19 +219,28 @@ impl AlmSolver {
             &mut self.hi,
             &mut self.mu,
             &mut self.lambda,
+            &mut self.lambda_mu,
             &mut self.cw,
             &mut self.cw_newton,
             &mut self.mu_factored,
         ] {
             v.resize(m, 0.0);
         }
+        let keep = self.settings.penalty_memory;
+        let warm = keep > 0.0 && self.layout == previous;
         let ok = self.layout.bounds(qp, &mut self.lo, &mut self.hi);
         for ((mu, &lo), &hi) in self.mu.iter_mut().zip(&self.lo).zip(&self.hi) {
             // A row without a finite bound is inert; any positive μ keeps λ/μ defined.
             let w = row_weight(lo, hi);
-            *mu = if w > 0.0 { mu0 * w } else { 1.0 };
+            let initial = if w > 0.0 { mu0 * w } else { 1.0 };
+            *mu = if warm && mu.is_finite() {
+                initial.max(keep * *mu).min(self.settings.penalty_max * w.max(1.0))
+            } else {
+                initial
+            };
         }
         self.layout.gather_duals(sol, &mut self.lambda);
+        self.update_lambda_mu();
         self.active.resize(m, 0);
         self.active_factored.clear();
         self.active_factored.resize(m, 0);
@@ -233,17 +251,23 @@ impl AlmSolver {
         ok
     }
 
+    /// λ/μ of every row after a change of the multipliers or penalties.
+    fn update_lambda_mu(&mut self) {
+        for ((q, &l), &mu) in self.lambda_mu.iter_mut().zip(&self.lambda).zip(&self.mu) {
+            *q = l / mu;
+        }
+    }
+
     /// The active pattern at c'w = `cw` for the current multipliers.
     fn pattern(&mut self) {
-        for ((((a, &c), &l), &mu), (&lo, &hi)) in self
+        for (((a, &c), &q), (&lo, &hi)) in self
             .active
             .iter_mut()
             .zip(&self.cw)
-            .zip(&self.lambda)
-            .zip(&self.mu)
+            .zip(&self.lambda_mu)
             .zip(self.lo.iter().zip(&self.hi))
         {
-            *a = side(c + l / mu, lo, hi);
+            *a = side(c + q, lo, hi);
         }
     }
 
@@ -281,16 +305,16 @@ impl AlmSolver {
     /// at either end: each row's value is linear in τ and the box convex) as (v₀, s, lo, hi, μ).
     fn collect_line_rows(&mut self, tau_max: f64) {
         self.line_rows.clear();
-        for ((((&c, &cn), &l), &mu), (&lo, &hi)) in self
+        for ((((&c, &cn), &q), &mu), (&lo, &hi)) in self
             .cw
             .iter()
             .zip(&self.cw_newton)
-            .zip(&self.lambda)
+            .zip(&self.lambda_mu)
             .zip(&self.mu)
             .zip(self.lo.iter().zip(&self.hi))
         {
             let s = cn - c;
-            let v0 = c + l / mu;
+            let v0 = c + q;
             let v1 = v0 + tau_max * s;
             let inside = |v: f64| v >= lo && v <= hi;
             if !(inside(v0) && inside(v1)) {
@@ -592,11 +616,10 @@ impl QpSolver for AlmSolver {
                 let same = self
                     .cw_newton
                     .iter()
-                    .zip(&self.lambda)
-                    .zip(&self.mu)
+                    .zip(&self.lambda_mu)
                     .zip(&self.active)
                     .zip(self.lo.iter().zip(&self.hi))
-                    .all(|((((&c, &l), &mu), &a), (&lo, &hi))| side(c + l / mu, lo, hi) == a);
+                    .all(|(((&c, &q), &a), (&lo, &hi))| side(c + q, lo, hi) == a);
                 let tau = if same {
                     inner_done = true;
                     1.0
@@ -605,18 +628,18 @@ impl QpSolver for AlmSolver {
                     // m'(1) = 0 with m'' = d'Hd + Σ_active μ s², so f'(0) = −m'' − Σ_active μ s e₀.
                     let curv = self.curvature(qp, sol);
                     let mut g0 = -curv;
-                    for (((((&c, &cn), &l), &mu), &a), (&lo, &hi)) in self
+                    for (((((&c, &cn), &q), &mu), &a), (&lo, &hi)) in self
                         .cw
                         .iter()
                         .zip(&self.cw_newton)
-                        .zip(&self.lambda)
+                        .zip(&self.lambda_mu)
                         .zip(&self.mu)
                         .zip(&self.active)
                         .zip(self.lo.iter().zip(&self.hi))
                     {
                         if a != 0 {
                             let s = cn - c;
-                            let v = c + l / mu;
+                            let v = c + q;
                             let e = v - v.clamp(lo, hi);
                             g0 -= mu * s * (s + e);
                         }
@@ -648,15 +671,16 @@ impl QpSolver for AlmSolver {
             // Multiplier update and the primal residual.
             outer += 1;
             let mut residual: f64 = 0.0;
-            for ((((mu, &c), l), prev), (&lo, &hi)) in self
+            for (((((mu, &c), l), q), prev), (&lo, &hi)) in self
                 .mu
                 .iter_mut()
                 .zip(&self.cw)
                 .zip(self.lambda.iter_mut())
+                .zip(self.lambda_mu.iter_mut())
                 .zip(self.residual_prev.iter_mut())
                 .zip(self.lo.iter().zip(&self.hi))
             {
-                let v = c + *l / *mu;
+                let v = c + *q;
                 let p = v.clamp(lo, hi);
                 let r = (c - p).abs();
                 *l = *mu * (v - p);
@@ -664,6 +688,7 @@ impl QpSolver for AlmSolver {
                 if r > st.eps_abs && r > st.residual_decrease * *prev {
                     *mu = (*mu * st.penalty_growth).min(st.penalty_max * row_weight(lo, hi));
                 }
+                *q = *l / *mu;
                 *prev = r;
             }
             report.primal_residual = residual;

@@ -8,7 +8,7 @@
 //! and with pc = P_{k+1}c_k + p_{k+1}: h_u = r + B'pc, h_x = q + A'pc, d = −H_uu⁻¹h_u,
 //! p_k = h_x + K'h_u. Forward: u_k = K_k x_k + d_k, x_{k+1} = A_k x_k + B_k u_k + c_k.
 
-use nalgebra::{Cholesky, SVector};
+use nalgebra::SVector;
 
 use crate::dims::*;
 use crate::qp::{BrakeRow, StageQp};
@@ -43,11 +43,72 @@ pub struct FactorError {
     pub stage: usize,
 }
 
+/// Cholesky factor L (lower, column-major: `l[c][r]` = L_rc) of an NU×NU H_uu, with 1/L_ii.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct InputCholesky {
+    l: [[f64; NU]; NU],
+    inv_diag: [f64; NU],
+}
+
+impl InputCholesky {
+    const ZERO: Self = Self {
+        l: [[0.0; NU]; NU],
+        inv_diag: [0.0; NU],
+    };
+
+    /// d ← H_uu⁻¹d = L'⁻¹L⁻¹d.
+    #[inline]
+    fn solve(&self, d: &mut InputVector) {
+        for i in 0..NU {
+            let mut v = d[i];
+            for j in 0..i {
+                v -= self.l[j][i] * d[j];
+            }
+            d[i] = v * self.inv_diag[i];
+        }
+        for i in (0..NU).rev() {
+            let mut v = d[i];
+            for j in (i + 1)..NU {
+                v -= self.l[i][j] * d[j];
+            }
+            d[i] = v * self.inv_diag[i];
+        }
+    }
+}
+
+/// Cholesky factor of the symmetric `a` (column-major); None unless positive definite with
+/// finite entries.
+#[inline]
+fn cholesky(a: &[[f64; NU]; NU]) -> Option<InputCholesky> {
+    let mut f = InputCholesky::ZERO;
+    for j in 0..NU {
+        let mut d = a[j][j];
+        for k in 0..j {
+            d -= f.l[k][j] * f.l[k][j];
+        }
+        // `!(d > 0)` also rejects NaN.
+        if !(d > 0.0 && d.is_finite()) {
+            return None;
+        }
+        let ljj = d.sqrt();
+        f.l[j][j] = ljj;
+        f.inv_diag[j] = 1.0 / ljj;
+        for i in (j + 1)..NU {
+            let mut v = a[j][i];
+            for k in 0..j {
+                v -= f.l[k][i] * f.l[k][j];
+            }
+            f.l[j][i] = v * f.inv_diag[j];
+        }
+    }
+    Some(f)
+}
+
 /// Factorisation storage, allocated once for `n` stages.
 #[derive(Clone, Debug)]
 pub struct Riccati {
     gain: Vec<GainMatrix>,
-    chol: Vec<InputMatrix>,
+    chol: Vec<InputCholesky>,
     p_c: Vec<StateVector>,
     feedforward: Vec<InputVector>,
 }
@@ -79,7 +140,7 @@ impl Riccati {
     pub fn new(n: usize) -> Self {
         Self {
             gain: vec![GainMatrix::zeros(); n],
-            chol: vec![InputMatrix::zeros(); n],
+            chol: vec![InputCholesky::ZERO; n],
             p_c: vec![StateVector::zeros(); n],
             feedforward: vec![InputVector::zeros(); n],
         }
@@ -193,8 +254,8 @@ impl Riccati {
                     hux_t[i][c] = bu[i];
                 }
             }
-            // H_uu = R + B'G.
-            let mut huu = cost.r;
+            // H_uu = R + B'G (column i), symmetrised, with the input shift.
+            let mut huu = cost.r.data.0;
             for i in 0..NU {
                 let v = &g[i];
                 let mut bu = [0.0; NU];
@@ -205,15 +266,47 @@ impl Riccati {
                     axpy(&mut bu, v[IO + l], &b_om_t[l]);
                 }
                 for r in 0..NU {
-                    huu[(r, i)] += bu[r];
+                    huu[i][r] += bu[r];
                 }
-                huu[(i, i)] += shift.u_diag[k][i];
             }
-            let huu = (huu + huu.transpose()) * 0.5;
-            let chol = Cholesky::new(huu).ok_or(FactorError { stage: k })?;
-            let hux = GainMatrix::from_fn(|i, c| hux_t[i][c]);
-            let gain = -chol.solve(&hux);
-            if !gain.iter().all(|v| v.is_finite()) {
+            for i in 0..NU {
+                for r in (i + 1)..NU {
+                    let m = 0.5 * (huu[i][r] + huu[r][i]);
+                    huu[i][r] = m;
+                    huu[r][i] = m;
+                }
+                huu[i][i] += shift.u_diag[k][i];
+            }
+            // H_uu = L L' (column-major L), M = L⁻¹H_ux (rows of length NX), K = −L'⁻¹M and
+            // P_k = H_xx − M'M = H_xx + H_ux'K.
+            let chol = cholesky(&huu).ok_or(FactorError { stage: k })?;
+            let mut m = hux_t;
+            for i in 0..NU {
+                for j in 0..i {
+                    let (done, rest) = m.split_at_mut(i);
+                    axpy(&mut rest[0], -chol.l[j][i], &done[j]);
+                }
+                let mi = &mut m[i];
+                for v in mi.iter_mut() {
+                    *v *= chol.inv_diag[i];
+                }
+            }
+            let mut kt = [[0.0; NX]; NU];
+            for i in (0..NU).rev() {
+                let mut row = m[i];
+                for v in row.iter_mut() {
+                    *v = -*v;
+                }
+                for j in (i + 1)..NU {
+                    axpy(&mut row, -chol.l[i][j], &kt[j]);
+                }
+                for v in row.iter_mut() {
+                    *v *= chol.inv_diag[i];
+                }
+                kt[i] = row;
+            }
+            // Σ v·0 is 0 iff every entry is finite.
+            if kt.iter().flatten().fold(0.0, |a, v| a + v * 0.0) != 0.0 {
                 return Err(FactorError { stage: k });
             }
             let mut p_c = [0.0; NX];
@@ -222,30 +315,29 @@ impl Riccati {
             }
             self.p_c[k] = StateVector::from(p_c);
             if k > 0 {
-                // P_k = H_xx + H_ux'K: column c adds Σ_i K[i, c] H_ux[i, :]'.
-                let gc = &gain.data.0;
                 let pm = &mut p.data.0;
                 for c in 0..NX {
                     let col = &mut pm[c];
                     *col = hxx[c];
-                    for i in 0..NU {
-                        axpy(col, gc[c][i], &hux_t[i]);
+                    for mi in &m {
+                        axpy(col, -mi[c], mi);
                     }
                 }
                 for i in 0..NX {
-                    p[(i, i)] += shift.x_diag[k][i];
+                    pm[i][i] += shift.x_diag[k][i];
                 }
                 add_brake_rows(&mut p, &qp.state[k].brake, &shift.brake_weight[k]);
+                let pm = &mut p.data.0;
                 for c in 0..NX {
                     for r in (c + 1)..NX {
-                        let m = 0.5 * (p[(r, c)] + p[(c, r)]);
-                        p[(r, c)] = m;
-                        p[(c, r)] = m;
+                        let v = 0.5 * (pm[c][r] + pm[r][c]);
+                        pm[c][r] = v;
+                        pm[r][c] = v;
                     }
                 }
             }
-            self.gain[k] = gain;
-            self.chol[k] = chol.unpack();
+            self.gain[k] = GainMatrix::from_fn(|i, c| kt[i][c]);
+            self.chol[k] = chol;
         }
         Ok(())
     }
@@ -268,9 +360,7 @@ impl Riccati {
             let pc = self.p_c[k] + p;
             let hu = cost.rv + lin_u[k] + dynamics.bt_mul(&pc);
             let mut d = hu;
-            let l = &self.chol[k];
-            l.solve_lower_triangular_mut(&mut d);
-            l.tr_solve_lower_triangular_mut(&mut d);
+            self.chol[k].solve(&mut d);
             self.feedforward[k] = -d;
             if k > 0 {
                 let hx = cost.qv + lin_x[k] + dynamics.at_mul(&pc);
@@ -315,9 +405,7 @@ impl Riccati {
             let dynamics = &qp.dynamics[k];
             let hu = lin_u[k] + dynamics.bt_mul(&p);
             let mut d = hu;
-            let l = &self.chol[k];
-            l.solve_lower_triangular_mut(&mut d);
-            l.tr_solve_lower_triangular_mut(&mut d);
+            self.chol[k].solve(&mut d);
             self.feedforward[k] = -d;
             if k > 0 {
                 let hx = lin_x[k] + dynamics.at_mul(&p);

@@ -42,6 +42,9 @@ pub struct Args {
     /// ALM initial penalty scale (default: the solver's).
     #[arg(long)]
     pub penalty: Option<f64>,
+    /// ALM penalty warm start factor (default: the solver's; 0: off).
+    #[arg(long)]
+    pub penalty_memory: Option<f64>,
     /// Real-time solver: `alm` (augmented Lagrangian, semismooth Newton on Riccati) or `admm`.
     #[arg(long, default_value = "alm")]
     pub solver: String,
@@ -118,8 +121,10 @@ struct Summary {
     cycle_time: Percentiles,
     solve_time: Percentiles,
     iterations_p50: usize,
+    iterations_p99: usize,
     iterations_max: usize,
     factorisations_p50: usize,
+    factorisations_p99: usize,
     factorisations_max: usize,
     statuses: BTreeMap<String, usize>,
     sources: BTreeMap<String, usize>,
@@ -134,6 +139,9 @@ struct Summary {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if args.cycles == 0 {
+        anyhow::bail!("--cycles must be at least 1");
+    }
     let terminal_constraint = match args.terminal.as_str() {
         "rest" => TerminalConstraint::Rest,
         "free" => TerminalConstraint::Free,
@@ -168,6 +176,7 @@ fn run_with<M: controller::OutputModel>(
                 AlmSettings {
                     max_iterations: args.max_iterations.unwrap_or(d.max_iterations),
                     penalty: args.penalty.unwrap_or(d.penalty),
+                    penalty_memory: args.penalty_memory.unwrap_or(d.penalty_memory),
                     ..d
                 },
                 n,
@@ -289,8 +298,10 @@ fn run_with<M: controller::OutputModel>(
         cycle_time: percentiles(&mut cycle_times),
         solve_time: percentiles(&mut solve_times),
         iterations_p50: iterations[iterations.len() / 2],
+        iterations_p99: iterations[(iterations.len() - 1) * 99 / 100],
         iterations_max: *iterations.last().unwrap_or(&0),
         factorisations_p50: factorisations[factorisations.len() / 2],
+        factorisations_p99: factorisations[(factorisations.len() - 1) * 99 / 100],
         factorisations_max: *factorisations.last().unwrap_or(&0),
         statuses,
         sources,
@@ -321,10 +332,12 @@ fn run_with<M: controller::OutputModel>(
         println!("  cycle time  {}", p(&summary.cycle_time));
         println!("  solve time  {}", p(&summary.solve_time));
         println!(
-            "  iterations  p50 {}  max {}   factorisations p50 {}  max {}",
+            "  iterations  p50 {}  p99 {}  max {}   factorisations p50 {}  p99 {}  max {}",
             summary.iterations_p50,
+            summary.iterations_p99,
             summary.iterations_max,
             summary.factorisations_p50,
+            summary.factorisations_p99,
             summary.factorisations_max
         );
         println!(
