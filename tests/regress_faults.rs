@@ -164,3 +164,62 @@ fn garbage_from_a_third_address_is_counted_and_changes_nothing() {
         "foreign datagrams must not change a single recorded value"
     );
 }
+
+/// Largest |q̈| / limit the controller planned (its recorded acceleration set-points), over
+/// every axis and cycle of the run `test` made of scenario `name`.
+fn planned_acceleration_ratio(test: &str, name: &str) -> f64 {
+    let path = regress_common::context(test)
+        .out_dir
+        .join(name)
+        .join("controller.csv");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let columns: Vec<usize> = (0..header.len())
+        .filter(|&c| header[c].starts_with("acceleration_setpoint_"))
+        .collect();
+    assert_eq!(columns.len(), 8, "{header:?}");
+    // The plant's CMS: the default fixture (limits from fixtures/cms_limits.toml, DESIGN.md §4).
+    let limit = models::cms::Cms::default_fixture()
+        .limits()
+        .acceleration_max;
+    let mut peak = 0.0f64;
+    for line in lines {
+        let cells: Vec<&str> = line.split(',').collect();
+        for (axis, &c) in columns.iter().enumerate() {
+            let a: f64 = cells[c].parse().unwrap_or_else(|e| panic!("{line}: {e}"));
+            peak = peak.max(a.abs() / limit[axis]);
+        }
+    }
+    peak
+}
+
+#[test]
+fn late_replies_during_a_hover_rejoin_the_plant_inside_the_limits() {
+    // The MPMCA on a gusty hover; the plant's receiver stalls five times (1–3 replies late in
+    // a row, arriving after the deadline) and the controller freezes once (2 states skipped).
+    // Each late cycle the plant extrapolates its last set-point at constant velocity; the
+    // controller must plan the next cycle from that extrapolation (it reads `Delay` and the
+    // reported set-point), so the rejoining segment needs no more than the planned step.
+    let test = "late_replies_during_a_hover";
+    let name = "late-replies-hover";
+    let r = run_for(test, name);
+    // Without that (planning on from its own unused set-point) the rejoin needed several
+    // times the planned acceleration and the supervisor stopped the plant on it.
+    assert_eq!(figure(&r, "stopped"), 0.0, "{:?}", r.checks);
+    assert_common_criteria(&r);
+    // 5 stalls × 1–3 late cycles + 2 skipped states; every reply held in a stall arrives late
+    // and is discarded as stale, never applied.
+    let late = figure(&r, "cycles_late");
+    assert!((10.0..=20.0).contains(&late), "{late} late cycles");
+    assert!(figure(&r, "replies_stale") >= 5.0);
+    // Within the limits (plant's CMS: fixtures/cms_limits.toml), and no more than the servo's
+    // tracking of the planned accelerations: the late cycles add no acceleration of their own.
+    let measured = figure(&r, "peak_acceleration_ratio");
+    let planned = planned_acceleration_ratio(test, name);
+    assert!(measured <= 1.0, "peak |q̈|/limit {measured}");
+    assert!(
+        measured <= 1.05 * planned + 0.01,
+        "measured peak |q̈|/limit {measured} against {planned} planned"
+    );
+}

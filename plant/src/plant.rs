@@ -340,6 +340,15 @@ impl Plant {
         AxisVector::from(self.q)
     }
 
+    /// The axis set-point the emulator follows now, absolute axis positions (rail m, others
+    /// rad, order [rail, A1..A6, cabin]): the newest knot while running, including the
+    /// constant-velocity extrapolation of a missing command (what a robot controller reports as
+    /// its set-point, RSI `ASPos`/`ESPos`); the braking reference during a controlled stop.
+    /// The servo reaches it one transport delay later.
+    pub fn position_setpoint(&self) -> AxisVector {
+        AxisVector::from(self.supervisor.setpoint_position())
+    }
+
     /// Mount deflection now: [x, y, z (m), roll, pitch, yaw (rad)], H axes at the cabin
     /// centre of mass, from the gravity equilibrium at the initial pose.
     pub fn mount_deflection(&self) -> [f64; 6] {

@@ -130,6 +130,18 @@ impl Supervisor {
         &self.reference
     }
 
+    /// The axis positions the reference generator follows now (m, rad; absolute, axis order
+    /// [rail, A1..A6, cabin]): while following, the newest knot (the set-point accepted this
+    /// cycle, or its constant-velocity extrapolation when the command was missing), i.e. the
+    /// position the servo reaches one transport delay later; during a stop, the braking
+    /// reference of the current step.
+    pub(crate) fn setpoint_position(&self) -> [f64; N_AXES] {
+        match self.mode {
+            Mode::Following => self.line.last().position,
+            Mode::Braking | Mode::AtRest => std::array::from_fn(|i| self.reference[i].position),
+        }
+    }
+
     /// Braking deceleration of every axis (a_b, > 0).
     pub(crate) fn braking_deceleration(&self) -> &[f64; N_AXES] {
         &self.braking
@@ -328,6 +340,24 @@ mod tests {
             ),
             "{r:?}"
         );
+    }
+
+    #[test]
+    fn the_setpoint_is_the_newest_knot_including_its_extrapolation() {
+        // Rail from rest at 0.5 m/s² for one 12 ms cycle, then a missing command: the
+        // set-point is the constant-velocity extrapolation p1 + T·v1 (module doc), with
+        // p1 = q0 + a·T²/2, v1 = a·T.
+        let (mut s, q0) = supervisor();
+        let (t, a) = (0.012, 0.5);
+        assert_eq!(s.setpoint_position(), q0);
+        let mut c = AxisCommand::hold(AxisVector::from(q0));
+        c.position[0] = q0[0] + 0.5 * a * t * t;
+        c.velocity[0] = a * t;
+        s.accept(Some(&c)).unwrap();
+        assert_eq!(s.setpoint_position()[0], c.position[0]);
+        s.accept(None).unwrap();
+        assert_eq!(s.setpoint_position()[0], c.position[0] + t * c.velocity[0]);
+        assert_eq!(s.setpoint_position()[1..], q0[1..]);
     }
 
     #[test]

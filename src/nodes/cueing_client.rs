@@ -2,10 +2,14 @@
 //! the MPMCA (section 3) or the classic washout (appendix A), optionally with a CWA running
 //! beside it on the same reference so both can be plotted together (Fig. 14/15).
 //!
-//! The controller's initial state each cycle is its own previous set-point (position and
-//! velocity): the servo tracks it and the measured state arrives a transport delay late, so
-//! the plan is continued from the commanded trajectory, as on the real machine. The measured
-//! positions and the IMU are recorded. Corrections on the wire are relative to the start
+//! The MPMCA's initial state each cycle is the set-point the plant follows
+//! ([`PlantSetpointTracker`]): normally its own previous set-point (position and velocity; the
+//! servo tracks it and the measured state arrives a transport delay late, so the plan is
+//! continued from the commanded trajectory, as on the real machine), and after a late or
+//! missing reply the plant's reported set-point (`ASPos`/`ESPos`) with its rate since the last
+//! taken one, so the first segment after late cycles rejoins what the plant really did. The
+//! CWA runs on its own integrators (it takes no initial state). The measured positions and the
+//! IMU are recorded. Corrections on the wire are relative to the start
 //! position of the session (RSI). Units SI; head frame H (x forward, y right, z down).
 
 use std::time::{Duration, Instant};
@@ -17,6 +21,7 @@ use hil::rsi::{Correction, RobMessage};
 use hil::runtime::MotionClient;
 use models::cms::{AxisVector, Cms, OutputVector, N_AXES};
 
+use super::plant_setpoint_tracker::{PlantSetpointTracker, SetpointState};
 use crate::run_folder::CycleRecord;
 
 /// The controller that drives the plant.
@@ -42,8 +47,7 @@ pub struct CueingClient {
     shadow: Option<Cwa>,
     cycle_s: f64,
     start: Option<AxisVector>,
-    position: AxisVector,
-    velocity: AxisVector,
+    setpoint: PlantSetpointTracker,
     prediction: Vec<OutputVector>,
     clock: InstantClock,
     cycles: u64,
@@ -85,8 +89,7 @@ impl CueingClient {
             shadow,
             cycle_s,
             start: None,
-            position: AxisVector::zeros(),
-            velocity: AxisVector::zeros(),
+            setpoint: PlantSetpointTracker::new(cycle_s),
             prediction: vec![OutputVector::zeros(); horizon],
             clock: InstantClock(Instant::now()),
             cycles: 0,
@@ -110,10 +113,8 @@ impl MotionClient for CueingClient {
         reference: Option<&Reference>,
     ) -> Option<Correction> {
         let measured = AxisVector::from_column_slice(&message.state.position_actual);
-        let start = *self.start.get_or_insert_with(|| {
-            self.position = measured;
-            measured
-        });
+        let start = *self.start.get_or_insert(measured);
+        let (plant_setpoint, _) = self.setpoint.on_state(message);
         let current = reference.map_or(REST, |r| r.current);
         // The prediction: the sent samples, held at the last one (or at the current value)
         // where the vehicle sent fewer than the controller's horizon.
@@ -138,8 +139,8 @@ impl MotionClient for CueingClient {
         let (position, velocity, acceleration) = match &mut self.controller {
             CueingController::Mpmca { mpmca, budget } => {
                 let input = CycleInput {
-                    position: self.position,
-                    velocity: self.velocity,
+                    position: plant_setpoint.position,
+                    velocity: plant_setpoint.velocity,
                     reference: OutputVector::from_column_slice(&current),
                     reference_prediction: &self.prediction,
                 };
@@ -188,8 +189,10 @@ impl MotionClient for CueingClient {
                 .washout_expected
                 .copy_from_slice(step.expected.as_slice());
         }
-        self.position = AxisVector::from_column_slice(&position);
-        self.velocity = AxisVector::from_column_slice(&velocity);
+        self.setpoint.sent(SetpointState {
+            position: AxisVector::from_column_slice(&position),
+            velocity: AxisVector::from_column_slice(&velocity),
+        });
         record.position_setpoint = position;
         record.velocity_setpoint = velocity;
         record.acceleration_setpoint = acceleration;

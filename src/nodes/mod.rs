@@ -4,8 +4,10 @@
 
 pub mod cueing_client;
 pub mod plant_server;
+pub mod plant_setpoint_tracker;
 pub mod vehicle_source;
 
 pub use cueing_client::{CueingClient, CueingController};
 pub use plant_server::PlantServer;
+pub use plant_setpoint_tracker::{PlantSetpointTracker, SetpointSource, SetpointState};
 pub use vehicle_source::VehicleSource;

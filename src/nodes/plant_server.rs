@@ -3,6 +3,11 @@
 //! Corrections on the wire are relative to the start position of the session (RSI's
 //! convention); this adapter adds them to the pose the plant started in. Units: SI, axis order
 //! [rail, A1..A6, cabin].
+//!
+//! The state's set-points (`ASPos`/`ESPos`) are the set-point the emulator follows after the
+//! previous cycle ([`Plant::position_setpoint`], absolute axis positions): the last accepted
+//! command, or its constant-velocity extrapolation after a late cycle. With `Delay D` they
+//! tell the controller where the plant really is when its own set-point was not taken.
 
 use hil::rsi::{CycleOutcome, ImuSample, PlantStatus as WireStatus, RobotState};
 use hil::runtime::{MotionServer, ServerControl};
@@ -14,7 +19,6 @@ pub struct PlantServer {
     plant: Plant,
     start: AxisVector,
     last: Option<CycleReport>,
-    last_command: AxisVector,
     /// Rows of every cycle, when asked for (`keep_reports`).
     reports: Option<Vec<CycleReport>>,
 }
@@ -36,7 +40,6 @@ impl PlantServer {
             plant,
             start,
             last: None,
-            last_command: start,
             reports: match retention {
                 ReportRetention::Newest => None,
                 ReportRetention::All => Some(Vec::new()),
@@ -89,7 +92,7 @@ impl MotionServer for PlantServer {
         state.position_actual.copy_from_slice(position.as_slice());
         state
             .position_setpoint
-            .copy_from_slice(self.last_command.as_slice());
+            .copy_from_slice(self.plant.position_setpoint().as_slice());
         state.imu = imu.or(Some(ImuSample {
             specific_force: [0.0, 0.0, models::helicopter::GRAVITY],
             angular_rate: [0.0; 3],
@@ -122,9 +125,6 @@ impl MotionServer for PlantServer {
                 .unwrap_or_else(AxisVector::zeros);
             AxisCommand { position, velocity }
         });
-        if let Some(c) = &command {
-            self.last_command = c.position;
-        }
         let report = self.plant.cycle(command.as_ref());
         if let Some(all) = &mut self.reports {
             all.push(report.clone());

@@ -65,8 +65,9 @@ const LIMIT: &[&str] = &[
     "not_stoppable",
 ];
 /// Missing commands, or a limit violation of the segment that rejoins the controller's
-/// trajectory after cycles the plant extrapolated (the extrapolation ignores the controller's
-/// acceleration, so the rejoin needs more than it).
+/// trajectory after cycles the plant extrapolated: the CWA continues from its own integrators,
+/// not from the extrapolation (which ignores its acceleration), so its rejoin can need more
+/// than the limit. (The MPMCA continues from the plant's set-point: `late-replies-hover`.)
 const MISSING_OR_LIMIT: &[&str] = &[
     "missing_commands",
     "position_limit",
@@ -329,6 +330,52 @@ pub fn regress_registry(fixtures: &Path) -> Vec<RegressScenario> {
                        step from the shifted plan; the emulator's servo overshoots it by ~1 %",
                 acceleration_ratio_max: 1.02,
             }),
+            ..Expectation::default()
+        },
+    });
+    out.push(RegressScenario {
+        name: "late-replies-hover".into(),
+        summary: "MPMCA, gusty hover (PMP), 2.5 s: 5 bursts of 1–3 late replies, then the \
+                  controller frozen for 30 ms (2 states skipped)"
+            .into(),
+        fast: false,
+        overlay: "base = \"default\"\n\
+                  name = \"late-replies-hover\"\n\
+                  description = \"MPMCA with OM and PMP, synthetic hover with 4x gusts, 2.5 s\"\n\
+                  duration = 2.5\n\
+                  [vehicle.synthetic]\n\
+                  disturbance_rms = [0.24, 0.8, 0.12, 0.32]\n\
+                  remnant_rms = [0.06, 0.1, 0.06, 0.06]\n"
+            .into(),
+        kind: RegressKind::Pair(Box::new(PairFault {
+            // The plant's receiver stalls: the replies due inside a stall arrive after their
+            // 12 ms deadline (late, then discarded as stale); 25 ms makes 1–2 cycles late,
+            // 40 ms 3 in a row (missing_cycles_max, so no stop).
+            to_plant: Impairments {
+                latency,
+                receiver_stalls: vec![
+                    (ms(600), ms(625)),
+                    (ms(900), ms(925)),
+                    (ms(1200), ms(1240)),
+                    (ms(1500), ms(1525)),
+                    (ms(1800), ms(1825)),
+                ],
+                ..Impairments::default()
+            },
+            // The controller stalls: the states due inside arrive together; it answers only
+            // the newest, the skipped cycles are late.
+            to_controller: Impairments {
+                latency,
+                receiver_stalls: vec![(ms(2100), ms(2130))],
+                ..Impairments::default()
+            },
+            seed: 401,
+            ..PairFault::default()
+        })),
+        // Each late cycle is a missing command the plant extrapolates; the controller must
+        // continue from that extrapolation, so the next segment stays inside the limits.
+        expect: Expectation {
+            stop: Some(false),
             ..Expectation::default()
         },
     });

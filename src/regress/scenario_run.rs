@@ -62,7 +62,12 @@ pub struct ExpectationInput<'a> {
 pub fn expectation_checks(expect: &Expectation, input: &ExpectationInput<'_>) -> Vec<Check> {
     let stop = input.summary.stop.as_ref();
     let stop_text = stop.map_or("no stop".to_string(), |s| {
-        format!("{} at cycle {}", stop_reason_name(&s.reason), s.cycle)
+        format!(
+            "{} at cycle {} ({:?})",
+            stop_reason_name(&s.reason),
+            s.cycle,
+            s.reason
+        )
     });
     let mut checks = Vec::new();
     match expect.stop {
