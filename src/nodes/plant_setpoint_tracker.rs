@@ -23,6 +23,10 @@
 //!   knowing which one the plant applies: constant velocity (p_ref + m·T·v gives v) and hold
 //!   (gives 0, the held set-point's rate).
 //!
+//! It needs a plant that reports its set-points (the emulator and a KUKA controller do): where
+//! `ASPos`/`ESPos` are absent the decoder substitutes the measured positions, a transport delay
+//! behind, and the rejoin after late cycles is only approximate.
+//!
 //! Units SI, axis order [rail, A1..A6, cabin], positive as each joint's axis.
 
 use hil::rsi::RobMessage;
