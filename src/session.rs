@@ -135,6 +135,7 @@ pub fn build_controller_with_solver(
             let solver = solver.unwrap_or_else(|| parts.mpc.solver.build(stages));
             let mpmca = Mpmca::new(parts.mpc.clone(), parts.cms.clone(), solver, start)
                 .map_err(|e| anyhow::anyhow!("{}: [controller.mpmca] {e}", scenario.name))?;
+            // The whole step within 80 % of the cycle; the rest is left for I/O and recording.
             let budget = realtime.then(|| Duration::from_secs_f64(dt * 0.8));
             (
                 CueingController::Mpmca {

@@ -9,6 +9,9 @@
 //! Hessian, the linear terms or the line search, and its multiplier stays 0. Row values are in
 //! the constraint's own units (m, rad, per s, per s², unit-norm braking rows).
 
+// Index loops here mirror the matrix formulas and the row layout's index arithmetic.
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::SVector;
 
 use crate::dims::*;

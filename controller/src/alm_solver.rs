@@ -24,9 +24,9 @@ use nalgebra::{SMatrix, SVector};
 
 // Row equilibration shared with ADMM (every row here has a finite bound, so never 0).
 use crate::admm_solver::row_weight;
+use crate::alm_rows::{RowArrays, RowLayout};
 use crate::clock::Clock;
 use crate::dims::*;
-use crate::alm_rows::{RowArrays, RowLayout};
 use crate::qp::{QpSolution, StageQp};
 use crate::riccati::{HessianShift, Riccati};
 use crate::solver::{QpSolver, SolveReport, SolveStatus};
@@ -59,10 +59,6 @@ pub struct AlmSettings {
     /// Newton steps with a low-rank correction in one subproblem before the Hessian is
     /// factorised again.
     pub max_corrected_steps: usize,
-    /// Warm start of the penalties: each row starts at max(initial, `penalty_memory`·μ of the
-    /// same row at the end of the previous solve) when the previous problem had the same rows
-    /// (the receding-horizon successor); 0 starts every solve from the initial penalties.
-    pub penalty_memory: f64,
 }
 
 impl Default for AlmSettings {
@@ -77,7 +73,6 @@ impl Default for AlmSettings {
             max_iterations: 60,
             max_outer_iterations: 30,
             max_corrected_steps: 4,
-            penalty_memory: 0.0,
         }
     }
 }
@@ -211,7 +206,6 @@ impl AlmSolver {
     /// from `sol`; false if a bound pair is inverted (an empty box: infeasible).
     fn collect_rows(&mut self, qp: &StageQp, sol: &QpSolution) -> bool {
         let mu0 = self.settings.penalty;
-        let previous = self.layout;
         self.layout = RowLayout::new(qp.stages());
         let m = self.layout.len();
         for v in [
@@ -226,18 +220,11 @@ impl AlmSolver {
         ] {
             v.resize(m, 0.0);
         }
-        let keep = self.settings.penalty_memory;
-        let warm = keep > 0.0 && self.layout == previous;
         let ok = self.layout.bounds(qp, &mut self.lo, &mut self.hi);
         for ((mu, &lo), &hi) in self.mu.iter_mut().zip(&self.lo).zip(&self.hi) {
             // A row without a finite bound is inert; any positive μ keeps λ/μ defined.
             let w = row_weight(lo, hi);
-            let initial = if w > 0.0 { mu0 * w } else { 1.0 };
-            *mu = if warm && mu.is_finite() {
-                initial.max(keep * *mu).min(self.settings.penalty_max * w.max(1.0))
-            } else {
-                initial
-            };
+            *mu = if w > 0.0 { mu0 * w } else { 1.0 };
         }
         self.layout.gather_duals(sol, &mut self.lambda);
         self.update_lambda_mu();

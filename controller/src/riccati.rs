@@ -8,6 +8,9 @@
 //! and with pc = P_{k+1}c_k + p_{k+1}: h_u = r + B'pc, h_x = q + A'pc, d = −H_uu⁻¹h_u,
 //! p_k = h_x + K'h_u. Forward: u_k = K_k x_k + d_k, x_{k+1} = A_k x_k + B_k u_k + c_k.
 
+// Index loops here mirror the matrix formulas and the row layout's index arithmetic.
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::SVector;
 
 use crate::dims::*;

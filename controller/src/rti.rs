@@ -100,8 +100,16 @@ pub struct Mpmca<M: OutputModel> {
     reference: Vec<OutputVector>,
     om_state: OmVector,
     failed_cycles: usize,
+    /// Wall time kept free after the solve for the rest of a budgeted step (the expected
+    /// outputs, and a braking rollout when the solve fails): the longest seen, decaying by 1 %
+    /// per cycle.
+    post_solve_reserve: Duration,
     output: CycleOutput,
 }
+
+/// The post-solve reserve before the first budgeted step has measured one (s): about a braking
+/// rollout and the expected outputs at N = 409 on the bench machine.
+const INITIAL_POST_SOLVE_RESERVE: Duration = Duration::from_micros(1500);
 
 impl<M: OutputModel> Mpmca<M> {
     /// A controller at rest at `position` (zero velocity, OM in steady state), with an all-zero
@@ -147,6 +155,7 @@ impl<M: OutputModel> Mpmca<M> {
             reference: vec![OutputVector::zeros(); n],
             om_state,
             failed_cycles: 0,
+            post_solve_reserve: INITIAL_POST_SOLVE_RESERVE,
             output: CycleOutput {
                 setpoint: AxisSetpoint {
                     position: position.into(),
@@ -279,7 +288,9 @@ impl<M: OutputModel> Mpmca<M> {
         }
     }
 
-    /// One control cycle. `budget` limits the QP solve's wall time (by `clock`).
+    /// One control cycle. `budget` limits the wall time of the whole step (by `clock`): the
+    /// solve gets what is left of it after the linearisation and the QP build, less the
+    /// reserve the rest of the step needs. `None` (lockstep) leaves the solve unlimited.
     pub fn step(
         &mut self,
         input: &CycleInput,
@@ -340,7 +351,13 @@ impl<M: OutputModel> Mpmca<M> {
             self.fill_reference(input);
             self.builder
                 .build(&mut self.qp, &x0, &self.lin, &self.reference);
-            report = self.solver.solve(&self.qp, &mut self.work, clock, budget);
+            let solve_budget = budget.map(|b| {
+                b.saturating_sub(clock.now().saturating_sub(start))
+                    .saturating_sub(self.post_solve_reserve)
+            });
+            report = self
+                .solver
+                .solve(&self.qp, &mut self.work, clock, solve_budget);
             self.iterate_valid = matches!(
                 report.status,
                 SolveStatus::OutOfTime | SolveStatus::IterationLimit
@@ -354,6 +371,7 @@ impl<M: OutputModel> Mpmca<M> {
             self.plan.u.copy_from_slice(&self.work.u);
             self.iterate_valid = false;
         }
+        let solved_at = clock.now();
         let converged = report.status == SolveStatus::Converged && self.work.is_finite();
         let source = if converged {
             self.failed_cycles = 0;
@@ -414,7 +432,12 @@ impl<M: OutputModel> Mpmca<M> {
         self.output.failed_cycles = self.failed_cycles;
         self.output.filtered_axes = filtered;
         self.output.om_state = self.om_state;
-        self.output.cycle_time = clock.now().saturating_sub(start);
+        let end = clock.now();
+        if budget.is_some() {
+            let post = end.saturating_sub(solved_at);
+            self.post_solve_reserve = post.max(self.post_solve_reserve.mul_f64(0.99));
+        }
+        self.output.cycle_time = end.saturating_sub(start);
         Ok(&self.output)
     }
 }

@@ -4,6 +4,7 @@
 //! and statuses, and Clarabel on a subsample of the same QPs (time ratio and agreement).
 
 use std::collections::BTreeMap;
+use std::io::Write;
 use std::time::{Duration, Instant};
 
 use controller::config::TerminalConstraint;
@@ -30,7 +31,8 @@ pub struct Args {
     /// Solve every this many cycles' QP with Clarabel too (0: never).
     #[arg(long, default_value_t = 500)]
     pub clarabel_every: usize,
-    /// Time budget of one QP solve (ms).
+    /// Time budget of one control step (ms): the solve gets what the linearisation and the QP
+    /// build leave, less a reserve for the rest of the step.
     #[arg(long, default_value_t = 10.0)]
     pub budget_ms: f64,
     /// Reference amplitude scale (1: moderate cues, a few m/s² and tenths of rad/s).
@@ -42,9 +44,6 @@ pub struct Args {
     /// ALM initial penalty scale (default: the solver's).
     #[arg(long)]
     pub penalty: Option<f64>,
-    /// ALM penalty warm start factor (default: the solver's; 0: off).
-    #[arg(long)]
-    pub penalty_memory: Option<f64>,
     /// Real-time solver: `alm` (augmented Lagrangian, semismooth Newton on Riccati) or `admm`.
     #[arg(long, default_value = "alm")]
     pub solver: String,
@@ -63,6 +62,9 @@ pub struct Args {
     /// ADMM constraint screening fraction (≥ 1: no screening).
     #[arg(long, default_value_t = AdmmSettings::default().screen_fraction)]
     pub screen_fraction: f64,
+    /// Also write one CSV row per cycle (time, iterations, factorisations, status, source).
+    #[arg(long)]
+    pub series: Option<std::path::PathBuf>,
 }
 
 /// Wall clock for the controller's time budget (the controller never reads a clock itself).
@@ -176,7 +178,6 @@ fn run_with<M: controller::OutputModel>(
                 AlmSettings {
                     max_iterations: args.max_iterations.unwrap_or(d.max_iterations),
                     penalty: args.penalty.unwrap_or(d.penalty),
-                    penalty_memory: args.penalty_memory.unwrap_or(d.penalty_memory),
                     ..d
                 },
                 n,
@@ -198,6 +199,19 @@ fn run_with<M: controller::OutputModel>(
         other => anyhow::bail!("--solver: expected `alm` or `admm`, got `{other}`"),
     };
     let solver_name = solver.name();
+    let mut series = match &args.series {
+        Some(path) => {
+            let file = std::fs::File::create(path)
+                .map_err(|e| anyhow::anyhow!("--series {}: {e}", path.display()))?;
+            let mut w = std::io::BufWriter::new(file);
+            writeln!(
+                w,
+                "cycle,cycle_time_ms,solve_time_ms,iterations,factorisations,status,source"
+            )?;
+            Some(w)
+        }
+        None => None,
+    };
     let mut mpmca = Mpmca::new(config, model, solver, neutral)?;
     let clock = WallClock(Instant::now());
     let budget = Some(Duration::from_secs_f64(args.budget_ms * 1e-3));
@@ -237,6 +251,18 @@ fn run_with<M: controller::OutputModel>(
             .or_insert(0) += 1;
         *sources.entry(format!("{:?}", out.source)).or_insert(0) += 1;
         filtered += usize::from(out.filtered_axes > 0);
+        if let Some(w) = &mut series {
+            writeln!(
+                w,
+                "{cycle},{:.4},{:.4},{},{},{:?},{:?}",
+                out.cycle_time.as_secs_f64() * 1e3,
+                out.report.solve_time.as_secs_f64() * 1e3,
+                out.report.iterations,
+                out.report.factorisations,
+                out.report.status,
+                out.source
+            )?;
+        }
         for (j, e) in err2.iter_mut().enumerate() {
             *e += (out.output_expected_om[0][j] - prediction[0][j]).powi(2);
         }
@@ -265,6 +291,9 @@ fn run_with<M: controller::OutputModel>(
             }
             rel_err_max = rel_err_max.max((d / s.max(1e-300)).sqrt());
         }
+    }
+    if let Some(mut w) = series {
+        w.flush()?;
     }
     let solve_median = {
         let mut s = solve_times.clone();
