@@ -157,6 +157,17 @@ mod tests {
         }
     }
 
+    /// Every axis of `s.velocity` equals `vel` to rounding.
+    fn assert_velocity(s: &SetpointState, vel: &AxisVector) {
+        for i in 0..8 {
+            assert!(
+                (s.velocity[i] - vel[i]).abs() < 1e-12,
+                "axis {i}: {}",
+                s.velocity[i]
+            );
+        }
+    }
+
     fn v(x: [f64; 8]) -> AxisVector {
         AxisVector::from(x)
     }
@@ -209,13 +220,7 @@ mod tests {
         let (s, src) = t.on_state(&state(36, 1, &coasted, &p0));
         assert_eq!(src, SetpointSource::Reported { cycles: 1 });
         assert_eq!(s.position, coasted);
-        for i in 0..8 {
-            assert!(
-                (s.velocity[i] - vel[i]).abs() < 1e-12,
-                "axis {i}: {}",
-                s.velocity[i]
-            );
-        }
+        assert_velocity(&s, &vel);
     }
 
     #[test]
@@ -272,13 +277,7 @@ mod tests {
         let (s, src) = t.on_state(&state(60, 2, &reported, &p0));
         assert_eq!(src, SetpointSource::Reported { cycles: 2 });
         assert_eq!(s.position, reported);
-        for i in 0..8 {
-            assert!(
-                (s.velocity[i] - vel[i]).abs() < 1e-12,
-                "axis {i}: {}",
-                s.velocity[i]
-            );
-        }
+        assert_velocity(&s, &vel);
     }
 
     #[test]
@@ -300,12 +299,6 @@ mod tests {
         let reported = own.position + vel * (3.0 * T);
         let (s, src) = t.on_state(&state(60, 3, &reported, &p0));
         assert_eq!(src, SetpointSource::Reported { cycles: 3 });
-        for i in 0..8 {
-            assert!(
-                (s.velocity[i] - vel[i]).abs() < 1e-12,
-                "axis {i}: {}",
-                s.velocity[i]
-            );
-        }
+        assert_velocity(&s, &vel);
     }
 }
