@@ -2,11 +2,13 @@
 //! fixtures and a tiny end-to-end run of each experiment.
 
 use cuebench::closed_loop_experiments::{
-    aggregate, experiment_alpha_grid, hover_trial_csv, hover_trial_path, run_cwa_experiment,
-    run_prediction_experiment, CwaExperimentSettings, PredictionExperimentSettings, Predictor,
-    TrialResult, TRIAL_DURATION_S,
+    aggregate, experiment_alpha_grid, hover_trial_csv, hover_trial_path, prediction_scenario,
+    run_cwa_experiment, run_prediction_experiment, CwaExperimentSettings,
+    PredictionExperimentSettings, Predictor, TrialResult, TRIAL_DURATION_S,
 };
 use cuebench::run_folder::ChannelValues;
+use cuebench::scenario::{PredictionMethod, Scenario};
+use cuebench::vehicle::Vehicle;
 use std::path::Path;
 
 #[test]
@@ -86,6 +88,35 @@ fn committed_hover_trials_are_reproduced_by_their_generator() {
     let a = std::fs::read_to_string(hover_trial_path(&dir, 1)).unwrap();
     let b = std::fs::read_to_string(hover_trial_path(&dir, 2)).unwrap();
     assert_ne!(a, b);
+}
+
+#[test]
+fn replaying_a_committed_trial_flies_its_recorded_hover_for_the_whole_minute() {
+    // The hovering helicopter is open-loop unstable, so a replay stays in the flown hover only
+    // if it applies the very inputs the pilot applied. Inputs rounded to 6 digits (the first
+    // version of these fixtures) reproduced the flight to 1e-6 for the first seconds and left
+    // it after about 50 s. Expected values: the live synthetic flight of the same seed.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/pilot");
+    for seed in [1u32, 5] {
+        let mut live_s = Scenario::default_embedded();
+        live_s.duration = TRIAL_DURATION_S;
+        live_s.vehicle.seed = u64::from(seed);
+        live_s.prediction.method = PredictionMethod::Edp;
+        let alpha = live_s.prediction.edp.alpha;
+        let replay_s = prediction_scenario(
+            &hover_trial_path(&dir, seed),
+            TRIAL_DURATION_S,
+            Predictor::Edp { alpha },
+        );
+        let mut live = Vehicle::from_scenario(&live_s).unwrap();
+        let mut replay = Vehicle::from_scenario(&replay_s).unwrap();
+        let cycles = (TRIAL_DURATION_S / live_s.prediction.dt).round() as usize;
+        for c in 0..cycles {
+            let want = live.next_cycle().reference;
+            let got = replay.next_cycle().reference;
+            assert_eq!(got, want, "trial {seed}, cycle {c}");
+        }
+    }
 }
 
 #[test]

@@ -2,7 +2,7 @@
 
 use models::cms::Cms;
 
-use crate::dims::AxisVector;
+use crate::dims::{AxisVector, OutputVector};
 use crate::output_model::{OutputJacobians, OutputModel};
 
 impl OutputModel for Cms {
@@ -19,5 +19,9 @@ impl OutputModel for Cms {
             dy_dqd: j.dy_dqd,
             dy_dqdd: j.dy_dqdd,
         }
+    }
+
+    fn output(&self, q: &AxisVector, qd: &AxisVector, qdd: &AxisVector) -> OutputVector {
+        Cms::output(self, q, qd, qdd)
     }
 }

@@ -27,4 +27,11 @@ pub trait OutputModel {
         qd: &AxisVector,
         qdd: &AxisVector,
     ) -> OutputJacobians;
+
+    /// y alone at (q, q̇, q̈): what a rollout that linearises nothing needs (the fallback and
+    /// braking plans). Same value as `output_jacobians(..).y`; models override it when the
+    /// output is cheaper than its Jacobians.
+    fn output(&self, q: &AxisVector, qd: &AxisVector, qdd: &AxisVector) -> OutputVector {
+        self.output_jacobians(q, qd, qdd).y
+    }
 }

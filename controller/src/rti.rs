@@ -97,6 +97,8 @@ pub struct Mpmca<M: OutputModel> {
     iterate: QpSolution,
     iterate_valid: bool,
     lin: Vec<LinearOutput>,
+    /// Exact output y along `plan` when it is a fallback (shifted or braking) plan, k = 0..N−1.
+    plan_y: Vec<OutputVector>,
     reference: Vec<OutputVector>,
     om_state: OmVector,
     failed_cycles: usize,
@@ -105,6 +107,21 @@ pub struct Mpmca<M: OutputModel> {
     /// per cycle.
     post_solve_reserve: Duration,
     output: CycleOutput,
+}
+
+/// What a rollout keeps besides the states.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Rollout {
+    /// The QP's linearisation trajectory only (the unfinished iterate): `lin`.
+    Linearise,
+    /// The fallback plan, also the linearisation trajectory (no unfinished iterate): `lin`
+    /// and the exact outputs `plan_y`.
+    FallbackLinearised,
+    /// The fallback plan while an unfinished iterate is linearised instead: `plan_y` only
+    /// (no Jacobians).
+    Fallback,
+    /// The braking plan (inputs replaced by the braking acceleration): `plan_y` only.
+    Braking,
 }
 
 /// The post-solve reserve before the first budgeted step has measured one (s): about a braking
@@ -152,6 +169,7 @@ impl<M: OutputModel> Mpmca<M> {
             iterate_valid: false,
             plan,
             lin: vec![zero_lin; n],
+            plan_y: vec![OutputVector::zeros(); n],
             reference: vec![OutputVector::zeros(); n],
             om_state,
             failed_cycles: 0,
@@ -259,9 +277,9 @@ impl<M: OutputModel> Mpmca<M> {
     }
 
     /// Rolls `work.u` out from `x0` through the exact double integrator and the nonlinear
-    /// output model into the OM, storing states in `work.x` and linearisations in `lin`.
-    /// With `braking`, the inputs are replaced by the braking acceleration on the way.
-    fn rollout(&mut self, x0: &StateVector, braking: bool) {
+    /// output model into the OM, storing states in `work.x`; what else it keeps depends on
+    /// `kind` (see [`Rollout`]).
+    fn rollout(&mut self, x0: &StateVector, kind: Rollout) {
         let n = self.builder.stages();
         self.work.x[0] = *x0;
         for k in 0..n {
@@ -269,15 +287,24 @@ impl<M: OutputModel> Mpmca<M> {
             let q = x.fixed_rows::<N_AXES>(0).into_owned();
             let v = x.fixed_rows::<N_AXES>(IV).into_owned();
             let dt = self.builder.grid.dt[k];
-            if braking {
+            if kind == Rollout::Braking {
                 self.work.u[k] = self.safety.braking_acceleration(&q, &v, dt);
             }
             let u = self.work.u[k];
-            let jac = self.model.output_jacobians(&q, &v, &u);
-            self.lin[k] = LinearOutput::new(&jac, &x, &u);
+            let y = match kind {
+                Rollout::Linearise | Rollout::FallbackLinearised => {
+                    let jac = self.model.output_jacobians(&q, &v, &u);
+                    self.lin[k] = LinearOutput::new(&jac, &x, &u);
+                    jac.y
+                }
+                Rollout::Fallback | Rollout::Braking => self.model.output(&q, &v, &u),
+            };
+            if kind != Rollout::Linearise {
+                self.plan_y[k] = y;
+            }
             let om = &self.builder.om[k];
             let o = x.fixed_rows::<N_OM>(IO).into_owned();
-            let o_next = om.a * o + om.b * jac.y.fixed_rows::<3>(0);
+            let o_next = om.a * o + om.b * y.fixed_rows::<3>(0);
             let mut next = StateVector::zeros();
             for i in 0..N_AXES {
                 next[i] = q[i] + dt * v[i] + 0.5 * dt * dt * u[i];
@@ -333,20 +360,32 @@ impl<M: OutputModel> Mpmca<M> {
         x0.fixed_rows_mut::<N_OM>(IO).copy_from(&self.om_state);
         let stoppable = self.safety.violation(&q0, &v0) <= 1e-9;
 
+        let solvable = measured_finite && reference_finite && stoppable;
+        // With an unfinished iterate the QP is linearised along it, so the fallback plan
+        // needs only its exact outputs; otherwise one rollout serves both (and without a solve
+        // nothing is linearised).
+        let continue_iterate = solvable && self.iterate_valid;
         self.shift_plan(false);
-        self.rollout(&x0, false);
+        self.rollout(
+            &x0,
+            if solvable && !continue_iterate {
+                Rollout::FallbackLinearised
+            } else {
+                Rollout::Fallback
+            },
+        );
         let mut report = SolveReport::unsolved();
         if !stoppable && measured_finite {
             report.status = SolveStatus::Infeasible;
         }
-        if measured_finite && reference_finite && stoppable {
+        if solvable {
             // Keep the rolled-out shifted plan in `plan` in case the solve fails.
             self.plan.x.copy_from_slice(&self.work.x);
             self.plan.u.copy_from_slice(&self.work.u);
-            if self.iterate_valid {
+            if continue_iterate {
                 // Continue the unfinished iterate: linearise along it and warm start from it.
                 self.shift_plan(true);
-                self.rollout(&x0, false);
+                self.rollout(&x0, Rollout::Linearise);
             }
             self.fill_reference(input);
             self.builder
@@ -383,7 +422,7 @@ impl<M: OutputModel> Mpmca<M> {
                 // `plan` holds the shifted previous plan rolled out from x0.
                 PlanSource::ShiftedPlan
             } else {
-                self.rollout(&x0, true);
+                self.rollout(&x0, Rollout::Braking);
                 self.plan.x.copy_from_slice(&self.work.x);
                 self.plan.u.copy_from_slice(&self.work.u);
                 PlanSource::Braking
@@ -410,13 +449,16 @@ impl<M: OutputModel> Mpmca<M> {
         let jac0 = self.model.output_jacobians(&q0, &v0, &applied);
         let om = &self.builder.om[0];
         self.om_state = om.a * self.om_state + om.b * jac0.y.fixed_rows::<3>(0);
-        // Expected outputs along the plan.
+        // Expected outputs along the plan: the QP's linearised output for a solved plan (what
+        // the solve optimised), the exact output for a fallback plan.
         for k in 0..n {
             let (x, u) = (&self.plan.x[k], &self.plan.u[k]);
             let y = if k == 0 {
                 jac0.y
-            } else {
+            } else if source == PlanSource::Solved {
                 self.lin[k].eval(x, u)
+            } else {
+                self.plan_y[k]
             };
             let omk = &self.builder.om[k];
             let o = x.fixed_rows::<N_OM>(IO);

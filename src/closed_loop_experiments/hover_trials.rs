@@ -15,10 +15,16 @@ pub fn hover_trial_path(dir: &Path, trial: u32) -> PathBuf {
     dir.join(format!("hover_trial_{trial}.csv"))
 }
 
-/// The recorded-input CSV (`t,dr,dp,dpsi,dc`, one row per vehicle step, inputs at 6
-/// significant digits to keep the fixture small) of the default synthetic pilot flying the
-/// default hover for `duration` s with vehicle seed `seed`. Deterministic: the same seed gives
-/// the same bytes. The predictor does not influence the pilot (EDP is used: it is cheapest).
+/// The recorded-input CSV (`t,dr,dp,dpsi,dc`, one row per vehicle step) of the default
+/// synthetic pilot flying the default hover for `duration` s with vehicle seed `seed`.
+/// Deterministic: the same seed gives the same bytes. The predictor does not influence the
+/// pilot (EDP is used: it is cheapest).
+///
+/// The inputs are written at round-trip precision (the shortest decimal that parses back to
+/// the same `f64`), so a replay flies the recorded flight bit for bit. Rounded inputs do not
+/// do: the hovering helicopter is open-loop unstable (a pole near +0.5 rad/s), and the replay
+/// of inputs rounded to 6 significant digits left the flown hover after about 50 s (the
+/// reference reached 40 m/s² at 60 s).
 pub fn hover_trial_csv(seed: u64, duration: f64) -> anyhow::Result<String> {
     let mut s = Scenario::default_embedded();
     s.duration = duration;
@@ -35,7 +41,7 @@ pub fn hover_trial_csv(seed: u64, duration: f64) -> anyhow::Result<String> {
     for (k, d) in v.applied_log().iter().enumerate() {
         let a = d.to_array();
         text.push_str(&format!(
-            "{:.3},{:.5e},{:.5e},{:.5e},{:.5e}\n",
+            "{:.3},{:e},{:e},{:e},{:e}\n",
             k as f64 * s.vehicle.dt,
             a[0],
             a[1],

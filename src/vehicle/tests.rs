@@ -108,26 +108,21 @@ fn preview_of_an_excitation_is_its_exact_future() {
 
 #[test]
 fn recorded_fixture_loads_and_covers_a_minute() {
-    // fixtures/pilot/hover_synthetic_seed1.csv: the applied inputs of the default synthetic
-    // pilot (seed 1), made by `cargo run --example record_synthetic_pilot`.
+    // fixtures/pilot/hover_trial_1.csv: the applied inputs of the default synthetic pilot
+    // (seed 1), made by `cargo run --example record_hover_trials`.
     let s = by_name("hover-recorded").unwrap();
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(&s.vehicle.recorded.file);
     let r = RecordedInputs::read(&path, 0.006).unwrap();
     assert!(r.duration() >= 60.0, "{}", r.duration());
-    // Its first 2 s match the live synthetic flight to the fixture's 9 significant digits.
+    // Its first 2 s are the live synthetic flight bit for bit (inputs at round-trip precision;
+    // tests/prediction_experiment.rs checks the whole minute).
     let live = frames(&Scenario::default_embedded(), 150);
     let mut settings = s.vehicle.clone();
     settings.source = VehicleSource::Recorded;
     let mut v = Vehicle::new(&settings, &s.prediction, Some(r), 60.0).unwrap();
     for f in &live {
         let g = v.next_cycle();
-        for c in 0..6 {
-            assert!(
-                (g.reference[c] - f.reference[c]).abs() < 1e-6,
-                "t {} c {c}",
-                f.time
-            );
-        }
+        assert_eq!(g.reference, f.reference, "t {}", f.time);
     }
 }
 
