@@ -311,6 +311,17 @@ fn reference_mode(realtime: bool) -> ReferenceMode {
     }
 }
 
+/// Where the motion socket binds to reach `peer`: loopback for a loopback peer, every
+/// interface otherwise (a socket bound to 127.0.0.1 cannot send to another machine).
+pub fn motion_bind_address(peer: SocketAddr) -> SocketAddr {
+    match (peer.is_ipv4(), peer.ip().is_loopback()) {
+        (true, true) => SocketAddr::from(([127, 0, 0, 1], 0)),
+        (true, false) => SocketAddr::from(([0, 0, 0, 0], 0)),
+        (false, true) => SocketAddr::from((std::net::Ipv6Addr::LOCALHOST, 0)),
+        (false, false) => SocketAddr::from((std::net::Ipv6Addr::UNSPECIFIED, 0)),
+    }
+}
+
 /// MPMCA node settings: talks to the plant at `plant`, listens for references at
 /// `reference_listen` (pull in lockstep, push in real time).
 pub fn mpmca_node_settings(

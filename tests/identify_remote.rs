@@ -1,7 +1,9 @@
-//! End-to-end: `cuebench identify --cms ADDR` against the emulator served over RSI by
-//! `cuebench plant` (a second process on a loopback port), with the short experiment of
-//! tests/identify_closed_loop.rs (1.5 s period, 8 lines, one lead-in + two analysed periods);
-//! and the error when nothing listens at ADDR.
+//! End-to-end closed-loop identification: `cuebench identify` excites the lateral axis
+//! (vehicle sum of sines → MPMCA without OM → emulated plant over loopback UDP) in process, and
+//! `cuebench identify --cms ADDR` does the same against the emulator served over RSI by
+//! `cuebench plant` (a second process on a loopback port). A short experiment (1.5 s period,
+//! 8 lines, one lead-in + two analysed periods, 4.5 s simulated) keeps it within the test
+//! budget. Also the error when nothing listens at ADDR.
 
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Output, Stdio};
@@ -11,8 +13,8 @@ fn cuebench() -> Command {
     Command::new(env!("CARGO_BIN_EXE_cuebench"))
 }
 
-/// The short lateral experiment, plus `extra` arguments.
-fn identify(out: &std::path::Path, extra: &[&str]) -> Output {
+/// The short lateral experiment into run folders under `out`, plus `extra` arguments.
+fn identify_command(out: &std::path::Path, extra: &[&str]) -> Command {
     let mut c = cuebench();
     c.args([
         "identify",
@@ -23,9 +25,48 @@ fn identify(out: &std::path::Path, extra: &[&str]) -> Output {
         "--line-count",
         "8",
     ]);
-    c.args(["--json", "--out", out.to_str().unwrap()]);
+    c.args(["--out", out.to_str().unwrap()]);
     c.args(extra);
-    c.output().expect("run cuebench identify")
+    c
+}
+
+/// The short lateral experiment's JSON report.
+fn identify(out: &std::path::Path, extra: &[&str]) -> Output {
+    identify_command(out, extra)
+        .arg("--json")
+        .output()
+        .expect("run cuebench identify")
+}
+
+/// Checks the report of the short lateral experiment and returns its axis.
+fn assert_lateral_fit(v: &serde_json::Value) -> &serde_json::Value {
+    let a = &v["axes"][0];
+    assert_eq!(a["axis"], "y");
+    // 8 lines averaged over 2 periods of 125 cycles (the settings of `identify_command`).
+    assert_eq!(a["lines"].as_array().unwrap().len(), 8);
+    assert_eq!(a["periods"], 2);
+    assert_eq!(v["samples_per_period"], 125);
+    // Truth: the emulator's lateral mount mode, 21.1 rad/s, ζ 0.06 (plant MountConfig default,
+    // DESIGN.md §4; `cuebench plant --scenario sum-of-sines-fy` keeps it). Loose bounds for
+    // the short record: ω within 5 %, ζ within 0.03.
+    let w = a["poles"]["omega"].as_f64().unwrap();
+    let z = a["poles"]["zeta"].as_f64().unwrap();
+    eprintln!("ω = {w} rad/s, ζ = {z}");
+    assert!((w / 21.1 - 1.0).abs() < 0.05, "ω = {w}");
+    assert!((z - 0.06).abs() < 0.03, "ζ = {z}");
+    // The run folder holds the JSON and the Bode plot.
+    let plots: Vec<&str> = v["plots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p.as_str().unwrap())
+        .collect();
+    assert!(plots.iter().any(|p| p.ends_with("bode_y.png")));
+    assert!(plots.iter().any(|p| p.ends_with("identify.json")));
+    for p in &plots {
+        assert!(std::path::Path::new(p).is_file(), "{p} missing");
+    }
+    a
 }
 
 /// `cuebench plant` on an ephemeral loopback port, and the address it printed.
@@ -66,7 +107,7 @@ fn json(out: &Output) -> serde_json::Value {
 }
 
 #[test]
-fn remote_lateral_identification_finds_the_emulator_mount_mode() {
+fn lateral_identification_finds_the_mount_mode_in_process_and_remotely_alike() {
     let dir = std::env::temp_dir().join(format!("cuebench-idrm-{}", std::process::id()));
     // 3 × 125 analysed cycles + the 8-cycle margin for f^m's lag (what identify prints and
     // asks for; identify_remote.rs `remote_cycles`).
@@ -81,20 +122,7 @@ fn remote_lateral_identification_finds_the_emulator_mount_mode() {
         plant_out.contains("383 cycles, 383 fresh, 0 late"),
         "{plant_out}"
     );
-
-    let a = &v["axes"][0];
-    assert_eq!(a["axis"], "y");
-    assert_eq!(a["lines"].as_array().unwrap().len(), 8);
-    assert_eq!(a["periods"], 2);
-    assert_eq!(v["samples_per_period"], 125);
-    // Truth: the emulator's lateral mount mode, 21.1 rad/s, ζ 0.06 (plant MountConfig default,
-    // DESIGN.md §4; `cuebench plant --scenario sum-of-sines-fy` keeps it). Same bounds as the
-    // in-process test for this short record: ω within 5 %, ζ within 0.03.
-    let w = a["poles"]["omega"].as_f64().unwrap();
-    let z = a["poles"]["zeta"].as_f64().unwrap();
-    eprintln!("remote: ω = {w} rad/s, ζ = {z}");
-    assert!((w / 21.1 - 1.0).abs() < 0.05, "ω = {w}");
-    assert!((z - 0.06).abs() < 0.03, "ζ = {z}");
+    let a = assert_lateral_fit(&v);
     // The endpoint's mount is unknown to identify: no comparison, and the report says so.
     assert!(a.get("mount").is_none(), "{a}");
     assert_eq!(v["endpoint"]["address"], addr.as_str());
@@ -103,22 +131,13 @@ fn remote_lateral_identification_finds_the_emulator_mount_mode() {
     // f^m shifted by 1 protocol cycle + 48 ms / 12 ms of transport delay, as run_session does.
     assert_eq!(a["alignment"]["lag_cycles"], 5);
     assert_eq!(a["alignment"]["residual_delay_s"], 0.0);
-    let plots: Vec<&str> = v["plots"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| p.as_str().unwrap())
-        .collect();
-    assert!(plots.iter().any(|p| p.ends_with("bode_y.png")));
-    assert!(plots.iter().any(|p| p.ends_with("identify.json")));
-    for p in &plots {
-        assert!(std::path::Path::new(p).is_file(), "{p} missing");
-    }
 
     // Lockstep against our plant is the in-process session over two processes: the same
     // record, so the same fit to the last bit (independent computation: the in-process path).
     let local = json(&identify(&dir.join("local"), &[]));
-    let b = &local["axes"][0];
+    let b = assert_lateral_fit(&local);
+    // In process the mount is known: the report compares against it.
+    assert_eq!(b["mount"]["configured"]["frequency_rad_s"], 21.1);
     for key in ["coefficients", "poles", "zeros", "cost_eq11", "lines"] {
         assert_eq!(a[key], b[key], "{key} differs between --cms and in process");
     }
@@ -135,17 +154,7 @@ fn nothing_listening_at_the_address_is_a_clear_error_within_the_connect_timeout(
         .unwrap()
         .to_string();
     let dir = std::env::temp_dir().join(format!("cuebench-idrm-none-{}", std::process::id()));
-    let mut child = cuebench()
-        .args([
-            "identify",
-            "--axis",
-            "y",
-            "--period-s",
-            "1.5",
-            "--line-count",
-            "8",
-        ])
-        .args(["--cms", &addr, "--out", dir.to_str().unwrap()])
+    let mut child = identify_command(&dir, &["--cms", &addr])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()

@@ -20,8 +20,8 @@ use cuebench::nodes::cueing_client::RecordSink;
 use cuebench::run_folder::CycleRecord;
 use cuebench::scenario::ClockMode;
 use cuebench::session::{
-    align_measurements, build_controller, build_vehicle_source, mpmca_node_settings,
-    neutral_position, vehicle_node_settings, SessionParts,
+    align_measurements, build_controller, build_vehicle_source, motion_bind_address,
+    mpmca_node_settings, neutral_position, vehicle_node_settings, SessionParts,
 };
 use hil::rsi::ClientSettings;
 use hil::runtime::{MpmcaNode, NodeError, VehicleNode};
@@ -65,17 +65,6 @@ pub fn resolve_endpoint(address: &str) -> anyhow::Result<SocketAddr> {
     found
         .next()
         .with_context(|| format!("--cms {address}: the name resolves to no address"))
-}
-
-/// Where the motion socket binds to reach `peer`: loopback for a loopback peer, every
-/// interface otherwise (a socket bound to 127.0.0.1 cannot send to another machine).
-fn bind_address_for(peer: SocketAddr) -> SocketAddr {
-    match (peer.is_ipv4(), peer.ip().is_loopback()) {
-        (true, true) => SocketAddr::from(([127, 0, 0, 1], 0)),
-        (true, false) => SocketAddr::from(([0, 0, 0, 0], 0)),
-        (false, true) => SocketAddr::from((std::net::Ipv6Addr::LOCALHOST, 0)),
-        (false, false) => SocketAddr::from((std::net::Ipv6Addr::UNSPECIFIED, 0)),
-    }
 }
 
 /// The cycles the remote session of `experiment` needs with f^m `lag_cycles` behind: the
@@ -180,7 +169,7 @@ pub fn identify_remote(
     let mut client = build_controller(scenario, &parts, neutral_position(&parts.mpc), sink)?;
     let loopback = SocketAddr::from(([127, 0, 0, 1], 0));
     // References are always pulled by plant time from the vehicle here, in either clock.
-    let mut node_settings = mpmca_node_settings(bind_address_for(peer), peer, loopback, false);
+    let mut node_settings = mpmca_node_settings(motion_bind_address(peer), peer, loopback, false);
     if realtime {
         node_settings.client.idle_timeout = ClientSettings::default().idle_timeout;
     }

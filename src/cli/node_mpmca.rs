@@ -10,7 +10,9 @@ use std::path::PathBuf;
 use anyhow::Context;
 use cuebench::run_folder::RecordingWriter;
 use cuebench::scenario::resolve;
-use cuebench::session::{build_controller, mpmca_node_settings, neutral_position, SessionParts};
+use cuebench::session::{
+    build_controller, motion_bind_address, mpmca_node_settings, neutral_position, SessionParts,
+};
 use hil::runtime::MpmcaNode;
 
 /// Options of `cuebench mpmca`.
@@ -66,7 +68,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     // plant's measured position.
     let mut client = build_controller(&scenario, &parts, neutral_position(&parts.mpc), sink)?;
     let settings = mpmca_node_settings(
-        std::net::SocketAddr::from(([127, 0, 0, 1], 0)),
+        motion_bind_address(args.cms),
         args.cms,
         args.reference,
         args.realtime,
