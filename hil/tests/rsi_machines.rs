@@ -66,6 +66,13 @@ fn settings_are_validated() {
         }),
         Some(SettingsError::ReplyDeadline)
     );
+    assert_eq!(
+        bad(ServerSettings {
+            late_reply_deadline: Some(Duration::ZERO),
+            ..Default::default()
+        }),
+        Some(SettingsError::ReplyDeadline)
+    );
     assert!(RsiServer::new(ServerSettings {
         cycle: ms(4),
         ..Default::default()
@@ -145,6 +152,34 @@ fn a_late_reply_is_stale_and_delay_counts_late_cycles() {
     s.send_state(ms(12), &state, PlantStatus::Stopping).unwrap();
     let m = RobMessage::decode(s.poll_transmit().unwrap().payload).unwrap();
     assert_eq!((m.ipoc, m.delay, m.status), (24, 1, PlantStatus::Stopping));
+}
+
+#[test]
+fn after_a_late_cycle_the_short_deadline_holds_until_a_fresh_reply() {
+    // Lockstep's settings: a patient 60 s deadline, one cycle after a late one.
+    let mut s = RsiServer::new(ServerSettings {
+        reply_deadline: ms(60_000),
+        late_reply_deadline: Some(ms(12)),
+        ..ServerSettings::default()
+    })
+    .unwrap();
+    s.handle_datagram(ms(0), CLIENT, &sen(0, 0.0));
+    let _ = s.poll_event();
+    let state = RobotState::default();
+    s.send_state(ms(0), &state, PlantStatus::Running).unwrap();
+    assert_eq!(s.poll_timeout(), Some(ms(60_000)));
+    s.handle_timeout(ms(60_000));
+    assert!(matches!(s.poll_event(), Some(ServerEvent::CycleResolved(o)) if !o.fresh));
+    // The cycle after the late one (IPOC 24) waits one cycle only.
+    s.send_state(ms(60_000), &state, PlantStatus::Running)
+        .unwrap();
+    assert_eq!(s.poll_timeout(), Some(ms(60_012)));
+    // A fresh reply restores the patience.
+    s.handle_datagram(ms(60_005), CLIENT, &sen(24, 0.1));
+    assert!(matches!(s.poll_event(), Some(ServerEvent::CycleResolved(o)) if o.fresh));
+    s.send_state(ms(60_012), &state, PlantStatus::Running)
+        .unwrap();
+    assert_eq!(s.poll_timeout(), Some(ms(120_012)));
 }
 
 #[test]

@@ -168,9 +168,17 @@ impl RsiServer {
         self.pending = Some(PendingCycle {
             cycle,
             ipoc,
-            deadline: now + self.settings.reply_deadline,
+            deadline: now + self.reply_deadline(),
         });
         Ok(ipoc)
+    }
+
+    /// Reply deadline of the cycle being started: `late_reply_deadline` after a late cycle.
+    fn reply_deadline(&self) -> Duration {
+        match self.settings.late_reply_deadline {
+            Some(d) if self.consecutive_late > 0 => d,
+            _ => self.settings.reply_deadline,
+        }
     }
 
     /// The datagram to send, if any (the state of the current cycle).

@@ -14,6 +14,11 @@ pub struct ServerSettings {
     /// Default 12 ms (one cycle). In lockstep, set it long (e.g. 2 s): it is then only a
     /// dead-peer guard.
     pub reply_deadline: Duration,
+    /// Reply deadline of a cycle that follows a late one (the peer may be gone), until a fresh
+    /// reply arrives. Default `None`: `reply_deadline`. Lockstep sets it to one cycle, so a
+    /// controller that left stops the plant after one long wait and `late_limit − 1` short
+    /// ones, not after `late_limit` long waits.
+    pub late_reply_deadline: Option<Duration>,
     /// Consecutive late cycles after which the server emits [`super::ServerEvent::Stop`].
     /// Default 5 (60 ms at 12 ms).
     pub late_limit: u32,
@@ -32,6 +37,7 @@ impl Default for ServerSettings {
         Self {
             cycle: Duration::from_millis(12),
             reply_deadline: Duration::from_millis(12),
+            late_reply_deadline: None,
             late_limit: 5,
             ipoc_origin: 12,
             peer: None,
@@ -49,8 +55,8 @@ pub enum SettingsError {
     /// `late_limit` is zero.
     #[error("late_limit must be at least 1")]
     LateLimit,
-    /// `reply_deadline` is zero.
-    #[error("reply_deadline must be positive")]
+    /// `reply_deadline` or `late_reply_deadline` is zero.
+    #[error("reply_deadline and late_reply_deadline must be positive")]
     ReplyDeadline,
 }
 
@@ -66,7 +72,7 @@ impl ServerSettings {
         if self.late_limit == 0 {
             return Err(SettingsError::LateLimit);
         }
-        if self.reply_deadline.is_zero() {
+        if self.reply_deadline.is_zero() || self.late_reply_deadline.is_some_and(|d| d.is_zero()) {
             return Err(SettingsError::ReplyDeadline);
         }
         Ok(())

@@ -140,6 +140,10 @@ impl MotionPair {
         server_settings.peer = None;
         if let Pacing::Lockstep { reply_timeout } = st.pacing {
             server_settings.reply_deadline = reply_timeout;
+            // After one wait that long the controller is presumed gone: one cycle each after.
+            server_settings.late_reply_deadline = server_settings
+                .late_reply_deadline
+                .or(Some(server_settings.cycle));
         }
         let mut server = RsiServer::new(server_settings)?;
         let mut client_settings = st.client;
