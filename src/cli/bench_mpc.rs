@@ -44,6 +44,9 @@ pub struct Args {
     /// ALM initial penalty scale (default: the solver's).
     #[arg(long)]
     pub penalty: Option<f64>,
+    /// ALM tolerance on the primal residual (constraint units; default: the solver's).
+    #[arg(long)]
+    pub eps_abs: Option<f64>,
     /// Real-time solver: `alm` (augmented Lagrangian, semismooth Newton on Riccati) or `admm`.
     #[arg(long, default_value = "alm")]
     pub solver: String,
@@ -144,6 +147,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if args.cycles == 0 {
         anyhow::bail!("--cycles must be at least 1");
     }
+    if let Some(e) = args.eps_abs {
+        if !(e.is_finite() && e > 0.0) {
+            anyhow::bail!("--eps-abs must be a positive tolerance, got {e}");
+        }
+    }
     let terminal_constraint = match args.terminal.as_str() {
         "rest" => TerminalConstraint::Rest,
         "free" => TerminalConstraint::Free,
@@ -178,6 +186,7 @@ fn run_with<M: controller::OutputModel>(
                 AlmSettings {
                     max_iterations: args.max_iterations.unwrap_or(d.max_iterations),
                     penalty: args.penalty.unwrap_or(d.penalty),
+                    eps_abs: args.eps_abs.unwrap_or(d.eps_abs),
                     ..d
                 },
                 n,

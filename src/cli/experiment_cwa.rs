@@ -9,7 +9,8 @@ use cuebench::closed_loop_experiments::{
     cycles_per_session, run_cwa_experiment, CwaExperimentSettings,
 };
 use cuebench::run_folder::{utc_timestamp, RunFolder};
-use indicatif::{ProgressBar, ProgressStyle};
+
+use super::progress::CycleProgress;
 
 /// Options of `cuebench experiment cwa`.
 #[derive(clap::Args)]
@@ -53,16 +54,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         settings.jobs = j;
     }
     let sessions = 2 * settings.seeds.len();
-    let bar = ProgressBar::new(sessions as u64 * cycles_per_session(settings.duration));
-    bar.set_style(
-        ProgressStyle::with_template(&format!(
+    let bar = CycleProgress::new(
+        "cwa",
+        sessions as u64 * cycles_per_session(settings.duration),
+        &format!(
             "{{elapsed_precise}} [{{bar:40}}] {{pos}}/{{len}} cycles of {sessions} sessions, eta {{eta}}"
-        ))
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        ),
+        false,
     );
     let b = bar.clone();
     let report = run_cwa_experiment(&settings, Some(Arc::new(move |n| b.set_position(n))))?;
-    bar.finish_and_clear();
+    bar.finish();
     let folder = RunFolder::create(
         &args.out,
         "experiment-cwa",

@@ -3,16 +3,15 @@
 //! trials; writes `prediction.json`, `prediction_means.csv`, `prediction_sessions.csv` and
 //! `fig18_jy_vs_alpha.png` into a new run folder.
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 use cuebench::closed_loop_experiments::{
     cycles_per_session, run_prediction_experiment, PredictionExperimentSettings,
 };
 use cuebench::run_folder::{utc_timestamp, RunFolder};
-use indicatif::{ProgressBar, ProgressStyle};
+
+use super::progress::CycleProgress;
 
 /// Options of `cuebench experiment prediction`.
 #[derive(clap::Args)]
@@ -77,35 +76,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let sessions = settings.trials.len() * settings.predictors.len();
     let total = sessions as u64 * cycles_per_session(settings.duration);
-    let bar = ProgressBar::new(total);
-    bar.set_style(
-        ProgressStyle::with_template(&format!(
+    let bar = CycleProgress::new(
+        "prediction",
+        total,
+        &format!(
             "{{elapsed_precise}} [{{bar:40}}] {{pos}}/{{len}} cycles of {sessions} sessions, {} jobs, eta {{eta}}",
             settings.jobs
-        ))
-        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        ),
+        false,
     );
     let b = bar.clone();
-    // Without a terminal the bar draws nothing: print a line every 5 % instead.
-    let plain = !std::io::stderr().is_terminal();
-    let step = (total / 20).max(1);
-    let next = AtomicU64::new(step);
-    let started = std::time::Instant::now();
-    let report = run_prediction_experiment(
-        &settings,
-        Some(Arc::new(move |n| {
-            b.set_position(n);
-            if plain && n >= next.load(Ordering::Relaxed) {
-                next.store((n / step + 1) * step, Ordering::Relaxed);
-                eprintln!(
-                    "prediction: {n}/{total} cycles ({:.0} %), {:.0} s",
-                    100.0 * n as f64 / total.max(1) as f64,
-                    started.elapsed().as_secs_f64()
-                );
-            }
-        })),
-    )?;
-    bar.finish_and_clear();
+    let report = run_prediction_experiment(&settings, Some(Arc::new(move |n| b.set_position(n))))?;
+    bar.finish();
     let folder = RunFolder::create(
         &args.out,
         "experiment-prediction",

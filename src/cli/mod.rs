@@ -18,5 +18,6 @@ mod identify_remote;
 pub mod node_mpmca;
 pub mod node_plant;
 pub mod node_vehicle;
+mod progress;
 pub mod regress;
 pub mod run;

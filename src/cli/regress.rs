@@ -12,7 +12,8 @@ use cuebench::regress::{
     RegressOptions, RegressProgress,
 };
 use cuebench::run_folder::utc_timestamp;
-use indicatif::{ProgressBar, ProgressStyle};
+
+use super::progress::CycleProgress;
 
 /// Options of `cuebench regress`.
 #[derive(clap::Args)]
@@ -86,19 +87,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         controller_binary: std::env::current_exe().ok(),
     };
     let total: u64 = scenarios.iter().map(nominal_cycles).sum();
-    let bar = if args.quiet || args.json {
-        ProgressBar::hidden()
-    } else {
-        let b = ProgressBar::new(total);
-        b.set_style(
-            ProgressStyle::with_template(
-                "{prefix:<28} [{bar:30}] {pos}/{len} cycles  {elapsed_precise}, eta {eta}",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-        );
-        b
-    };
+    let bar = CycleProgress::new(
+        "regress",
+        total,
+        "{prefix:<28} [{bar:30}] {pos}/{len} cycles  {elapsed_precise}, eta {eta}",
+        args.quiet || args.json,
+    );
     let tick_bar = bar.clone();
     let tick = Arc::new(move |n: u64| tick_bar.inc(n));
     let progress_bar = bar.clone();
@@ -108,12 +102,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         RegressProgress::Done(r) => {
             if !passed(r, args.update) {
-                progress_bar.println(format!("{}: FAILED", r.name));
+                progress_bar.println(&format!("{}: FAILED", r.name));
             }
         }
     };
     let results = run_regress(&scenarios, &context, &options, tick, &progress);
-    bar.finish_and_clear();
+    bar.finish();
     if args.json {
         println!(
             "{}",

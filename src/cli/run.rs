@@ -10,7 +10,8 @@ use anyhow::Context;
 use cuebench::run_folder::{utc_timestamp, write_run_plots, RunFolder, RunInfo, Summary};
 use cuebench::scenario::{resolve, ClockMode};
 use cuebench::session::{run_session, SessionResult};
-use indicatif::{ProgressBar, ProgressStyle};
+
+use super::progress::CycleProgress;
 
 /// Options of `cuebench run`.
 #[derive(clap::Args)]
@@ -53,24 +54,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     )?;
     folder.write_scenario(&scenario.merged_toml())?;
     let cycles = (scenario.duration / scenario.prediction.dt).round() as u64;
-    let bar = if args.quiet {
-        ProgressBar::hidden()
-    } else {
-        let b = ProgressBar::new(cycles);
-        b.set_style(
-            ProgressStyle::with_template(
-                "{prefix} [{bar:40}] {pos}/{len} cycles  {elapsed_precise} elapsed, eta {eta}",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-        );
-        b.set_prefix(format!(
-            "{} ({})",
-            scenario.name,
-            scenario.controller_label()
-        ));
-        b
-    };
+    let bar = CycleProgress::new(
+        &scenario.name,
+        cycles,
+        "{prefix} [{bar:40}] {pos}/{len} cycles  {elapsed_precise} elapsed, eta {eta}",
+        args.quiet,
+    );
+    bar.set_prefix(format!(
+        "{} ({})",
+        scenario.name,
+        scenario.controller_label()
+    ));
     let progress_bar = bar.clone();
     let result = run_session(
         &scenario,
@@ -81,7 +75,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         })),
     )
     .with_context(|| format!("session `{}`", scenario.name))?;
-    bar.finish_and_clear();
+    bar.finish();
     let (summary, json) = write_outputs(&folder, &scenario, &result)?;
     if args.json {
         println!("{json}");
