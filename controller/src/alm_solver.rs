@@ -97,13 +97,8 @@ pub const MAX_CORRECTIONS: usize = 12;
 /// −1 below the lower bound, +1 above the upper bound, 0 inside.
 #[inline]
 fn side(v: f64, lo: f64, hi: f64) -> i8 {
-    if v > hi {
-        1
-    } else if v < lo {
-        -1
-    } else {
-        0
-    }
+    // Branch-free: the per-row passes vectorise.
+    i8::from(v > hi) - i8::from(v < lo)
 }
 
 /// The augmented Lagrangian / semismooth Newton solver. Its storage is sized for the last
@@ -303,8 +298,9 @@ impl AlmSolver {
             let s = cn - c;
             let v0 = c + q;
             let v1 = v0 + tau_max * s;
-            let inside = |v: f64| v >= lo && v <= hi;
-            if !(inside(v0) && inside(v1)) {
+            // Non-short-circuit: one branch per row, not four (NaN counts as outside).
+            let inside = (v0 >= lo) & (v0 <= hi) & (v1 >= lo) & (v1 <= hi);
+            if !inside {
                 self.line_rows.push([v0, s, lo, hi, mu]);
             }
         }
