@@ -133,10 +133,21 @@ impl SafetyFilter {
             let vmax = self.velocity_max[i];
             let mut lo = (-amax).max((-vmax - v0[i]) / dt);
             let mut hi = amax.min((vmax - v0[i]) / dt);
-            if self.position_max[i].is_finite() {
+            let (pmin, pmax) = (self.position_min[i], self.position_max[i]);
+            if pmax.is_finite() {
                 let drift = q0[i] + v0[i] * dt;
-                hi = hi.min(2.0 * (self.position_max[i] - drift) / (dt * dt));
-                lo = lo.max(2.0 * (self.position_min[i] - drift) / (dt * dt));
+                hi = hi.min(2.0 * (pmax - drift) / (dt * dt));
+                lo = lo.max(2.0 * (pmin - drift) / (dt * dt));
+                // When the end-of-step bound forces the axis to turn back within the step, the
+                // turning point q0 + v0²/(2|a|) lies between the two set-points and must stay
+                // inside too (the plant checks the whole segment, not only the knots):
+                // |a| ≥ v0²/(2·distance). Without a reversal the extreme is the end point.
+                let reverse = -v0[i] / dt;
+                if v0[i] > 0.0 && hi < reverse {
+                    hi = hi.min(-v0[i] * v0[i] / (2.0 * (pmax - q0[i])));
+                } else if v0[i] < 0.0 && lo > reverse {
+                    lo = lo.max(v0[i] * v0[i] / (2.0 * (q0[i] - pmin)));
+                }
             }
             let mut a = if u[i].is_finite() && lo <= hi {
                 u[i].clamp(lo, hi)
@@ -145,12 +156,8 @@ impl SafetyFilter {
             };
             let step = |a: f64| (q0[i] + v0[i] * dt + 0.5 * a * dt * dt, v0[i] + a * dt);
             let (mut q1, mut v1) = step(a);
-            if self.position_max[i].is_finite() {
-                let d = if v1 > 0.0 {
-                    self.position_max[i] - q1
-                } else {
-                    q1 - self.position_min[i]
-                };
+            if pmax.is_finite() {
+                let d = if v1 > 0.0 { pmax - q1 } else { q1 - pmin };
                 if v1 * v1 > 2.0 * amax * d {
                     a = brake[i];
                     (q1, v1) = step(a);
@@ -159,10 +166,75 @@ impl SafetyFilter {
             if (a - u[i]).abs() > 1e-9 * amax || !u[i].is_finite() {
                 changed += 1;
             }
+            if pmax.is_finite() {
+                // A set-point on its limit may round a few ulps past it.
+                q1 = q1.clamp(pmin, pmax);
+            }
             out.position[i] = q1;
             out.velocity[i] = v1;
             out.acceleration[i] = a;
         }
         (out, changed)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The highest and lowest position of the constant-acceleration step from (q0, v0),
+    /// sampled at 1001 instants (independent of the filter's closed form).
+    fn step_extremes(q0: f64, v0: f64, a: f64, dt: f64) -> (f64, f64) {
+        (0..=1000)
+            .map(|k| {
+                let t = dt * k as f64 / 1000.0;
+                q0 + v0 * t + 0.5 * a * t * t
+            })
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), q| {
+                (lo.min(q), hi.max(q))
+            })
+    }
+
+    #[test]
+    fn a_set_point_that_turns_back_at_a_limit_stays_inside_within_the_step() {
+        // Axis 3 moving at 0.01 rad/s towards its upper limit 50 µrad away: stoppable (needs
+        // 1 rad/s² of the 2 allowed), but ending the step exactly on the limit means turning
+        // back within it, and the turning point lay 1.4 µrad past the limit (the plant stopped
+        // on `PositionLimit` in Experiment II). Same towards the lower limit.
+        let dt = 0.012;
+        let mut limits = AxisLimits::default();
+        limits.position_min[3] = -0.754;
+        limits.position_max[3] = 1.5415;
+        limits.velocity_max[3] = 1.0;
+        limits.acceleration_max[3] = 2.0;
+        let filter = SafetyFilter::new(&limits);
+        // The other axes rest mid-range.
+        let middle = AxisVector::from_fn(|i, _| {
+            let (lo, hi) = (limits.position_min[i], limits.position_max[i]);
+            if lo.is_finite() {
+                0.5 * (lo + hi)
+            } else {
+                0.0
+            }
+        });
+        for (q, v) in [(1.5415 - 5e-5, 0.01), (-0.754 + 5e-5, -0.01)] {
+            let mut q0 = middle;
+            let mut v0 = AxisVector::zeros();
+            q0[3] = q;
+            v0[3] = v;
+            assert!(filter.violation(&q0, &v0) <= 0.0);
+            // The plan coasts on; the filter must turn the axis back.
+            let (sp, changed) = filter.filter(&q0, &v0, &AxisVector::zeros(), dt);
+            assert_eq!(changed, 1);
+            let a = sp.acceleration[3];
+            let (lowest, highest) = step_extremes(q, v, a, dt);
+            assert!(
+                highest <= 1.5415 && lowest >= -0.754,
+                "a = {a}: {lowest}..{highest}"
+            );
+            assert!(sp.position[3] <= 1.5415 && sp.position[3] >= -0.754);
+            // And no harder than needed: |a| = v²/(2·distance) = 1 rad/s².
+            assert!((a.abs() - 1.0).abs() < 1e-9, "a = {a}");
+        }
     }
 }
