@@ -122,8 +122,11 @@ pub struct PredictionReport {
     /// Per predictor, in the settings' order.
     pub means: Vec<PredictorMean>,
     /// Whether the PMP's mean J_y is below every EDP's (issue 8's criterion); `None` without
-    /// both a PMP and an EDP.
+    /// both a PMP and an EDP, or when a session ended early: eq. (27) sums over the cycles a
+    /// session ran, so a shorter session's J_y is not comparable.
     pub pmp_below_every_edp: Option<bool>,
+    /// Sessions that ended before their duration (a plant stop).
+    pub early_stops: usize,
     /// Lowest EDP mean J_y and its α.
     pub best_edp: Option<(f64, f64)>,
 }
@@ -233,8 +236,9 @@ pub fn run_prediction_experiment(
         })
         .collect();
     let best_edp = edp.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1));
-    let pmp_below_every_edp = match (pmp, edp.is_empty()) {
-        (Some(p), false) => Some(edp.iter().all(|(_, j)| p.j_y < *j)),
+    let early_stops = sessions.iter().filter(|r| r.early_stop.is_some()).count();
+    let pmp_below_every_edp = match (pmp, edp.is_empty(), early_stops) {
+        (Some(p), false, 0) => Some(edp.iter().all(|(_, j)| p.j_y < *j)),
         _ => None,
     };
     Ok(PredictionReport {
@@ -243,6 +247,7 @@ pub fn run_prediction_experiment(
         sessions,
         means,
         pmp_below_every_edp,
+        early_stops,
         best_edp,
     })
 }
@@ -402,8 +407,16 @@ impl PredictionReport {
                 r.early_stop.as_deref().unwrap_or("")
             );
         }
-        if let Some(b) = self.pmp_below_every_edp {
-            s += &format!("PMP below every EDP: {}\n", if b { "yes" } else { "NO" });
+        match self.pmp_below_every_edp {
+            Some(b) => s += &format!("PMP below every EDP: {}\n", if b { "yes" } else { "NO" }),
+            None if self.early_stops > 0 => {
+                s += &format!(
+                    "PMP below every EDP: not decided ({} session(s) ended early; J_y (27) sums \
+                     over the cycles run, so a shorter session is not comparable)\n",
+                    self.early_stops
+                )
+            }
+            None => {}
         }
         s
     }
