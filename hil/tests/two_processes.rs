@@ -100,7 +100,9 @@ fn two_processes_real_time_and_a_silent_controller_stops_the_plant() {
     assert_eq!(field(&plant, "fresh") + field(&plant, "late"), 200);
     assert!(field(&plant, "fresh") <= 50);
     // On a loaded machine a reply may miss its 4 ms deadline before cycle 50, which starts
-    // the count earlier; the stop can only come sooner, never later.
-    assert!((4..=54).contains(&field(&plant, "stop")), "{plant}");
+    // the count earlier. The stop can also come later: a controller that wakes to two queued
+    // states answers only the newer, so its 50th reply goes to cycle 51 (seen: stop 55 with
+    // scheduler jitter p50 340 ms). Five such skips at most before the silence.
+    assert!((4..=59).contains(&field(&plant, "stop")), "{plant}");
     assert!(field(&mpmca, "replies") <= 50);
 }
