@@ -100,9 +100,9 @@ fn two_processes_real_time_and_a_silent_controller_stops_the_plant() {
     assert_eq!(field(&plant, "fresh") + field(&plant, "late"), 200);
     assert!(field(&plant, "fresh") <= 50);
     // On a loaded machine a reply may miss its 4 ms deadline before cycle 50, which starts
-    // the count earlier. The stop can also come later: a controller that wakes to two queued
-    // states answers only the newer, so its 50th reply goes to cycle 51 (seen: stop 55 with
-    // scheduler jitter p50 340 ms). Five such skips at most before the silence.
+    // the count earlier. The stop can also come later: a state the controller never answers
+    // (seen with stale 0, fresh 50, stop 55 and scheduler jitter p50 340 ms: it skipped one)
+    // moves its 50th reply to cycle 51. Up to five such skips are allowed.
     assert!((4..=59).contains(&field(&plant, "stop")), "{plant}");
     assert!(field(&mpmca, "replies") <= 50);
 }
