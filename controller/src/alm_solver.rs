@@ -142,6 +142,9 @@ pub struct AlmSolver {
     line_rows: Vec<[f64; 5]>,
     /// Wall time of the last factorisation (to decide whether another fits the budget).
     factor_time: Duration,
+    /// Wall time of the last Newton step without a factorisation (correction columns, Riccati
+    /// solve, line search): a step that would end past the budget is not started.
+    step_time: Duration,
 }
 
 impl AlmSolver {
@@ -173,6 +176,7 @@ impl AlmSolver {
             ut: Vec::new(),
             line_rows: Vec::new(),
             factor_time: Duration::ZERO,
+            step_time: Duration::ZERO,
         };
         s.resize(n);
         s
@@ -579,10 +583,11 @@ impl QpSolver for AlmSolver {
                 if !self.changed.is_empty() {
                     corrected_steps += 1;
                 }
-                if budget.is_some_and(|b| elapsed(clock) > b) {
+                if budget.is_some_and(|b| elapsed(clock) + self.step_time > b) {
                     self.store_duals(sol);
                     return finish(report, SolveStatus::OutOfTime);
                 }
+                let step_start = clock.now();
                 self.ensure_columns(qp);
                 self.set_linear_terms(qp);
                 self.riccati
@@ -650,6 +655,7 @@ impl QpSolver for AlmSolver {
                     return finish(report, SolveStatus::NonFinite);
                 }
                 self.pattern();
+                self.step_time = clock.now().saturating_sub(step_start);
             }
             // Multiplier update and the primal residual.
             outer += 1;
