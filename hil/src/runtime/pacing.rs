@@ -2,6 +2,8 @@
 
 use std::time::Duration;
 
+use crate::rsi::ServerSettings;
+
 /// The two clocks of the bench (DESIGN.md section 2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Pacing {
@@ -22,5 +24,18 @@ impl Default for Pacing {
         Pacing::Lockstep {
             reply_timeout: Duration::from_secs(2),
         }
+    }
+}
+
+impl Pacing {
+    /// The server's settings under this pacing. Lockstep replaces `reply_deadline` by
+    /// `reply_timeout` and, unless set, waits one cycle after a late one
+    /// (`late_reply_deadline`): after one wait that long the controller is presumed gone.
+    pub fn server_settings(&self, mut settings: ServerSettings) -> ServerSettings {
+        if let Pacing::Lockstep { reply_timeout } = *self {
+            settings.reply_deadline = reply_timeout;
+            settings.late_reply_deadline = settings.late_reply_deadline.or(Some(settings.cycle));
+        }
+        settings
     }
 }

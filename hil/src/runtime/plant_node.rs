@@ -191,14 +191,7 @@ impl PlantNode {
     /// Run the session to the end with `plant`.
     pub fn run<S: MotionServer>(mut self, plant: &mut S) -> Result<PlantReport, NodeError> {
         let st = self.settings.clone();
-        let mut server_settings = st.server;
-        if let Pacing::Lockstep { reply_timeout } = st.pacing {
-            server_settings.reply_deadline = reply_timeout;
-            // After one wait that long the controller is presumed gone: one cycle each after.
-            server_settings.late_reply_deadline = server_settings
-                .late_reply_deadline
-                .or(Some(server_settings.cycle));
-        }
+        let server_settings = st.pacing.server_settings(st.server);
         let mut server = RsiServer::new(server_settings)?;
         let clock = WallClock::new();
         let mut recorder = match &st.record {

@@ -136,15 +136,8 @@ impl MotionPair {
         mut vehicle: Option<&mut dyn ReferenceSource>,
     ) -> Result<PairReport, SettingsError> {
         let st = &self.settings;
-        let mut server_settings = st.server;
+        let mut server_settings = st.pacing.server_settings(st.server);
         server_settings.peer = None;
-        if let Pacing::Lockstep { reply_timeout } = st.pacing {
-            server_settings.reply_deadline = reply_timeout;
-            // After one wait that long the controller is presumed gone: one cycle each after.
-            server_settings.late_reply_deadline = server_settings
-                .late_reply_deadline
-                .or(Some(server_settings.cycle));
-        }
         let mut server = RsiServer::new(server_settings)?;
         let mut client_settings = st.client;
         client_settings.peer = Some(PLANT_ADDR);
