@@ -128,13 +128,21 @@ fn the_first_hello_binds_the_session_and_others_are_dropped() {
     assert_eq!(s.poll_event(), None);
 }
 
-#[test]
-fn a_late_reply_is_stale_and_delay_counts_late_cycles() {
-    let mut s = RsiServer::new(ServerSettings::default()).unwrap();
+/// A server with `settings` whose session CLIENT opened at 0 ms, with the state of cycle 0
+/// (IPOC 12) sent at 0 ms.
+fn first_cycle_sent(settings: ServerSettings) -> RsiServer {
+    let mut s = RsiServer::new(settings).unwrap();
     s.handle_datagram(ms(0), CLIENT, &sen(0, 0.0));
     let _ = s.poll_event();
+    s.send_state(ms(0), &RobotState::default(), PlantStatus::Running)
+        .unwrap();
+    s
+}
+
+#[test]
+fn a_late_reply_is_stale_and_delay_counts_late_cycles() {
+    let mut s = first_cycle_sent(ServerSettings::default());
     let state = RobotState::default();
-    s.send_state(ms(0), &state, PlantStatus::Running).unwrap();
     assert_eq!(s.poll_timeout(), Some(ms(12)));
     s.handle_timeout(ms(11));
     assert!(s.is_waiting(), "not yet late at 11 ms");
@@ -157,16 +165,12 @@ fn a_late_reply_is_stale_and_delay_counts_late_cycles() {
 #[test]
 fn after_a_late_cycle_the_short_deadline_holds_until_a_fresh_reply() {
     // Lockstep's settings: a patient 60 s deadline, one cycle after a late one.
-    let mut s = RsiServer::new(ServerSettings {
+    let mut s = first_cycle_sent(ServerSettings {
         reply_deadline: ms(60_000),
         late_reply_deadline: Some(ms(12)),
         ..ServerSettings::default()
-    })
-    .unwrap();
-    s.handle_datagram(ms(0), CLIENT, &sen(0, 0.0));
-    let _ = s.poll_event();
+    });
     let state = RobotState::default();
-    s.send_state(ms(0), &state, PlantStatus::Running).unwrap();
     assert_eq!(s.poll_timeout(), Some(ms(60_000)));
     s.handle_timeout(ms(60_000));
     assert!(matches!(s.poll_event(), Some(ServerEvent::CycleResolved(o)) if !o.fresh));
