@@ -168,6 +168,11 @@ mod tests {
         }
     }
 
+    /// The pose every test starts its set-points from.
+    fn start_pose() -> AxisVector {
+        v([4.45, 0.0, -1.15, -1.44, 1.42, 1.51, 0.3, 1.55])
+    }
+
     fn v(x: [f64; 8]) -> AxisVector {
         AxisVector::from(x)
     }
@@ -186,7 +191,7 @@ mod tests {
     fn a_taken_reply_is_continued_exactly() {
         // Delay unchanged, next IPOC: the plant took the reply; the report (rounded on a real
         // wire) is not used.
-        let p0 = v([4.45, 0.0, -1.15, -1.44, 1.42, 1.51, 0.3, 1.55]);
+        let p0 = start_pose();
         let own = SetpointState {
             position: p0.add_scalar(1e-4),
             velocity: AxisVector::repeat(0.01),
@@ -202,7 +207,7 @@ mod tests {
         // The reply to the state of cycle 1 was late: the emulator extrapolated its own last
         // set-point (p, v) to p + T·v with velocity v (plant/src/supervisor.rs). The tracker
         // must return exactly that state, not the unused reply.
-        let p0 = v([4.45, 0.0, -1.15, -1.44, 1.42, 1.51, 0.3, 1.55]);
+        let p0 = start_pose();
         let vel = v([0.2, -0.1, 0.05, 0.0, 0.3, -0.2, 0.1, -0.05]);
         let own = SetpointState {
             position: p0 + vel * T,
@@ -227,7 +232,7 @@ mod tests {
     fn a_held_correction_gives_zero_velocity() {
         // A real robot controller holds the last correction: the set-point stays where the
         // last taken reply put it, at rest, for two late cycles in a row.
-        let p0 = v([4.45, 0.0, -1.15, -1.44, 1.42, 1.51, 0.3, 1.55]);
+        let p0 = start_pose();
         let own = SetpointState {
             position: p0.add_scalar(0.003),
             velocity: AxisVector::repeat(0.25),
@@ -258,7 +263,7 @@ mod tests {
         // The controller answered cycle 1 in time, then stalled: it never saw the states of
         // cycles 2 and 3 (late), and answers cycle 4. Delay grew by 2 = n − 1 with n = 3: the
         // reply to cycle 1 was taken and extrapolated twice, so the velocity is its own.
-        let p0 = v([4.45, 0.0, -1.15, -1.44, 1.42, 1.51, 0.3, 1.55]);
+        let p0 = start_pose();
         let vel = AxisVector::repeat(-0.4);
         let mut t = started(
             &p0,
@@ -284,7 +289,7 @@ mod tests {
     fn skipped_states_after_a_late_reply_count_from_the_previous_report() {
         // Same stall, but the reply to cycle 1 was late too: Delay grew by n = 3, and the
         // plant extrapolated the set-point it reported in state 1 three times.
-        let p0 = v([4.45, 0.0, -1.15, -1.44, 1.42, 1.51, 0.3, 1.55]);
+        let p0 = start_pose();
         let vel = AxisVector::repeat(0.15);
         let own = SetpointState {
             position: p0 + vel * T,
