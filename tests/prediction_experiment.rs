@@ -137,7 +137,7 @@ fn tiny_prediction_experiment_gives_finite_figures_and_files() {
         assert!(m.j_y.is_finite() && m.j_y > 0.0, "{m:?}");
         assert!(m.e.fz.is_finite() && m.e.wx.is_finite(), "{m:?}");
     }
-    assert_eq!(report.early_stops, 0);
+    assert_eq!(report.early_stops(), 0);
     assert!(report.pmp_below_every_edp.is_some());
     // 0.6 s at 12 ms: 50 cycles per session; a session with fewer must carry its stop event.
     for s in &report.sessions {

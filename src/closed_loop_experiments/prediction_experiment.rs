@@ -125,8 +125,6 @@ pub struct PredictionReport {
     /// both a PMP and an EDP, or when a session ended early: eq. (27) sums over the cycles a
     /// session ran, so a shorter session's J_y is not comparable.
     pub pmp_below_every_edp: Option<bool>,
-    /// Sessions that ended before their duration (a plant stop).
-    pub early_stops: usize,
     /// Lowest EDP mean J_y and its α.
     pub best_edp: Option<(f64, f64)>,
 }
@@ -227,7 +225,10 @@ pub fn run_prediction_experiment(
     });
     let sessions = results.into_iter().collect::<anyhow::Result<Vec<_>>>()?;
     let means = aggregate(&sessions, &settings.predictors);
-    let pmp = means.iter().find(|m| m.predictor == Predictor::Pmp);
+    let pmp = means
+        .iter()
+        .find(|m| m.predictor == Predictor::Pmp)
+        .map(|m| m.j_y);
     let edp: Vec<(f64, f64)> = means
         .iter()
         .filter_map(|m| match m.predictor {
@@ -235,21 +236,18 @@ pub fn run_prediction_experiment(
             Predictor::Pmp => None,
         })
         .collect();
-    let best_edp = edp.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1));
-    let early_stops = sessions.iter().filter(|r| r.early_stop.is_some()).count();
-    let pmp_below_every_edp = match (pmp, edp.is_empty(), early_stops) {
-        (Some(p), false, 0) => Some(edp.iter().all(|(_, j)| p.j_y < *j)),
-        _ => None,
-    };
-    Ok(PredictionReport {
+    let mut report = PredictionReport {
         duration_s: settings.duration,
         trials: settings.trials.clone(),
         sessions,
         means,
-        pmp_below_every_edp,
-        early_stops,
-        best_edp,
-    })
+        pmp_below_every_edp: None,
+        best_edp: edp.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1)),
+    };
+    if let (Some(p), false, 0) = (pmp, edp.is_empty(), report.early_stops()) {
+        report.pmp_below_every_edp = Some(edp.iter().all(|(_, j)| p < *j));
+    }
+    Ok(report)
 }
 
 /// The plant's stop event, if the session recorded fewer than `expected` cycles.
@@ -287,6 +285,14 @@ pub fn cycles_per_session(duration: f64) -> u64 {
 }
 
 impl PredictionReport {
+    /// Sessions that ended before their duration (a plant stop).
+    pub fn early_stops(&self) -> usize {
+        self.sessions
+            .iter()
+            .filter(|r| r.early_stop.is_some())
+            .count()
+    }
+
     /// CSV of the means: `predictor,alpha,trials,j_y,e_fx,…,e_wz` (alpha empty for PMP).
     pub fn means_csv(&self) -> String {
         let mut s = String::from("predictor,alpha,trials,j_y,e_fx,e_fy,e_fz,e_wx,e_wy,e_wz\n");
@@ -409,11 +415,11 @@ impl PredictionReport {
         }
         match self.pmp_below_every_edp {
             Some(b) => s += &format!("PMP below every EDP: {}\n", if b { "yes" } else { "NO" }),
-            None if self.early_stops > 0 => {
+            None if self.early_stops() > 0 => {
                 s += &format!(
                     "PMP below every EDP: not decided ({} session(s) ended early; J_y (27) sums \
                      over the cycles run, so a shorter session is not comparable)\n",
-                    self.early_stops
+                    self.early_stops()
                 )
             }
             None => {}
