@@ -374,14 +374,14 @@ impl<M: OutputModel> Mpmca<M> {
                 Rollout::Fallback
             },
         );
+        // The rolled-out shifted plan is the fallback whatever the solve does.
+        self.plan.x.copy_from_slice(&self.work.x);
+        self.plan.u.copy_from_slice(&self.work.u);
         let mut report = SolveReport::unsolved();
         if !stoppable && measured_finite {
             report.status = SolveStatus::Infeasible;
         }
         if solvable {
-            // Keep the rolled-out shifted plan in `plan` in case the solve fails.
-            self.plan.x.copy_from_slice(&self.work.x);
-            self.plan.u.copy_from_slice(&self.work.u);
             if continue_iterate {
                 // Continue the unfinished iterate: linearise along it and warm start from it.
                 self.shift_plan(true);
@@ -406,8 +406,6 @@ impl<M: OutputModel> Mpmca<M> {
                 self.iterate.copy_from(&self.work);
             }
         } else {
-            self.plan.x.copy_from_slice(&self.work.x);
-            self.plan.u.copy_from_slice(&self.work.u);
             self.iterate_valid = false;
         }
         let solved_at = clock.now();
