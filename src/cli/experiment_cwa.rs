@@ -3,7 +3,6 @@
 //! new run folder.
 
 use std::path::PathBuf;
-use std::sync::Arc;
 
 use cuebench::closed_loop_experiments::{
     cycles_per_session, run_cwa_experiment, CwaExperimentSettings,
@@ -62,8 +61,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         ),
         false,
     );
-    let b = bar.clone();
-    let report = run_cwa_experiment(&settings, Some(Arc::new(move |n| b.set_position(n))))?;
+    let report = run_cwa_experiment(&settings, Some(bar.shared()))?;
     bar.finish();
     let folder = RunFolder::create(
         &args.out,

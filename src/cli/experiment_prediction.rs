@@ -4,7 +4,6 @@
 //! `fig18_jy_vs_alpha.png` into a new run folder.
 
 use std::path::PathBuf;
-use std::sync::Arc;
 
 use cuebench::closed_loop_experiments::{
     cycles_per_session, run_prediction_experiment, PredictionExperimentSettings,
@@ -85,8 +84,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         ),
         false,
     );
-    let b = bar.clone();
-    let report = run_prediction_experiment(&settings, Some(Arc::new(move |n| b.set_position(n))))?;
+    let report = run_prediction_experiment(&settings, Some(bar.shared()))?;
     bar.finish();
     let folder = RunFolder::create(
         &args.out,

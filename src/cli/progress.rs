@@ -91,6 +91,12 @@ impl CycleProgress {
         }
     }
 
+    /// A callback for parallel sessions that sets the position to the cycles they report.
+    pub fn shared(&self) -> cuebench::closed_loop_experiments::SharedProgress {
+        let p = self.clone();
+        Arc::new(move |n| p.set_position(n))
+    }
+
     /// `delta` more units done.
     pub fn inc(&self, delta: u64) {
         self.bar.inc(delta);
