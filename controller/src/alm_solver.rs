@@ -30,6 +30,7 @@ use crate::dims::*;
 use crate::qp::{QpSolution, StageQp};
 use crate::riccati::{HessianShift, Riccati};
 use crate::solver::{QpSolver, SolveReport, SolveStatus};
+use crate::wall_time::RecentWallTime;
 
 /// Settings of the augmented Lagrangian / semismooth Newton solver.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -140,12 +141,20 @@ pub struct AlmSolver {
     ut: Vec<InputVector>,
     /// Rows of the current line search: (v₀, s, lo, hi, μ).
     line_rows: Vec<[f64; 5]>,
-    /// Wall time of the last factorisation (to decide whether another fits the budget).
-    factor_time: Duration,
-    /// Wall time of the last Newton step without a factorisation (correction columns, Riccati
-    /// solve, line search): a step that would end past the budget is not started.
-    step_time: Duration,
+    /// Wall time of one factorisation (to decide whether another fits the budget).
+    factor_time: RecentWallTime,
+    /// Wall time of a Newton step without its factorisation and correction columns (Riccati
+    /// solve, low-rank correction, line search), and of one correction column: a step whose
+    /// estimate (base + new columns · column) would end past the budget is not started.
+    step_time: RecentWallTime,
+    column_time: RecentWallTime,
 }
+
+/// Estimates before the first measurement (s): about a factorisation, a Newton step and a
+/// correction column at N = 409 on the bench machine.
+const INITIAL_FACTOR_TIME: Duration = Duration::from_micros(2000);
+const INITIAL_STEP_TIME: Duration = Duration::from_micros(500);
+const INITIAL_COLUMN_TIME: Duration = Duration::from_micros(150);
 
 impl AlmSolver {
     /// A solver with `settings`, storage for `n` stages.
@@ -175,8 +184,9 @@ impl AlmSolver {
             xt: Vec::new(),
             ut: Vec::new(),
             line_rows: Vec::new(),
-            factor_time: Duration::ZERO,
-            step_time: Duration::ZERO,
+            factor_time: RecentWallTime::new(INITIAL_FACTOR_TIME),
+            step_time: RecentWallTime::new(INITIAL_STEP_TIME),
+            column_time: RecentWallTime::new(INITIAL_COLUMN_TIME),
         };
         s.resize(n);
         s
@@ -566,7 +576,7 @@ impl QpSolver for AlmSolver {
                 if first || !self.find_changed() || ((stale || polish) && !self.changed.is_empty())
                 {
                     if let Some(b) = budget {
-                        if !first && elapsed(clock) + self.factor_time > b {
+                        if !first && elapsed(clock) + self.factor_time.estimate() > b {
                             self.store_duals(sol);
                             return finish(report, SolveStatus::OutOfTime);
                         }
@@ -575,7 +585,7 @@ impl QpSolver for AlmSolver {
                     if !self.refactor(qp) {
                         return finish(report, SolveStatus::NonFinite);
                     }
-                    self.factor_time = clock.now().saturating_sub(t0);
+                    self.factor_time.observe(clock.now().saturating_sub(t0));
                     report.factorisations += 1;
                     corrected_steps = 0;
                     polish = false;
@@ -583,12 +593,30 @@ impl QpSolver for AlmSolver {
                 if !self.changed.is_empty() {
                     corrected_steps += 1;
                 }
-                if budget.is_some_and(|b| elapsed(clock) + self.step_time > b) {
-                    self.store_duals(sol);
-                    return finish(report, SolveStatus::OutOfTime);
+                let new_columns = self
+                    .changed
+                    .iter()
+                    .filter(|(j, _)| !self.column_rows.contains(j))
+                    .count();
+                if let Some(b) = budget {
+                    let step = self.step_time.estimate()
+                        + self.column_time.estimate() * new_columns as u32;
+                    if elapsed(clock) + step > b {
+                        // Refused work is never measured: relax so a stale estimate cannot
+                        // forbid every later step.
+                        self.step_time.relax();
+                        self.column_time.relax();
+                        self.store_duals(sol);
+                        return finish(report, SolveStatus::OutOfTime);
+                    }
                 }
-                let step_start = clock.now();
+                let columns_start = clock.now();
                 self.ensure_columns(qp);
+                let step_start = clock.now();
+                if new_columns > 0 {
+                    self.column_time
+                        .observe(step_start.saturating_sub(columns_start) / new_columns as u32);
+                }
                 self.set_linear_terms(qp);
                 self.riccati
                     .solve(qp, &self.lin_x, &self.lin_u, &mut self.xt, &mut self.ut);
@@ -655,7 +683,8 @@ impl QpSolver for AlmSolver {
                     return finish(report, SolveStatus::NonFinite);
                 }
                 self.pattern();
-                self.step_time = clock.now().saturating_sub(step_start);
+                self.step_time
+                    .observe(clock.now().saturating_sub(step_start));
             }
             // Multiplier update and the primal residual.
             outer += 1;

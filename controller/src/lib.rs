@@ -23,6 +23,7 @@ pub mod safety_filter;
 pub mod solver;
 pub mod solver_choice;
 pub mod stand_in_model;
+pub mod wall_time;
 pub mod washout;
 
 pub use admm_solver::{AdmmSettings, AdmmSolver};

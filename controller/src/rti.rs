@@ -16,6 +16,7 @@ use crate::qp::{QpSolution, StageQp};
 use crate::qp_builder::{LinearOutput, QpBuilder};
 use crate::safety_filter::{AxisSetpoint, SafetyFilter};
 use crate::solver::{QpSolver, SolveReport, SolveStatus};
+use crate::wall_time::RecentWallTime;
 
 /// What one cycle needs from outside.
 #[derive(Clone, Copy, Debug)]
@@ -102,10 +103,10 @@ pub struct Mpmca<M: OutputModel> {
     reference: Vec<OutputVector>,
     om_state: OmVector,
     failed_cycles: usize,
-    /// Wall time kept free after the solve for the rest of a budgeted step (the expected
-    /// outputs, and a braking rollout when the solve fails): the longest seen, decaying by 1 %
-    /// per cycle.
-    post_solve_reserve: Duration,
+    /// Wall time kept free after the solve for the rest of a budgeted step: the expected
+    /// outputs (every cycle) plus a braking rollout (the solve may fail).
+    post_solve_time: RecentWallTime,
+    braking_rollout_time: RecentWallTime,
     output: CycleOutput,
 }
 
@@ -124,9 +125,10 @@ enum Rollout {
     Braking,
 }
 
-/// The post-solve reserve before the first budgeted step has measured one (s): about a braking
-/// rollout and the expected outputs at N = 409 on the bench machine.
-const INITIAL_POST_SOLVE_RESERVE: Duration = Duration::from_micros(1500);
+/// The post-solve estimates before the first budgeted step has measured them (s): about the
+/// expected outputs and a braking rollout at N = 409 on the bench machine.
+const INITIAL_POST_SOLVE_TIME: Duration = Duration::from_micros(500);
+const INITIAL_BRAKING_ROLLOUT_TIME: Duration = Duration::from_micros(1000);
 
 impl<M: OutputModel> Mpmca<M> {
     /// A controller at rest at `position` (zero velocity, OM in steady state), with an all-zero
@@ -173,7 +175,8 @@ impl<M: OutputModel> Mpmca<M> {
             reference: vec![OutputVector::zeros(); n],
             om_state,
             failed_cycles: 0,
-            post_solve_reserve: INITIAL_POST_SOLVE_RESERVE,
+            post_solve_time: RecentWallTime::new(INITIAL_POST_SOLVE_TIME),
+            braking_rollout_time: RecentWallTime::new(INITIAL_BRAKING_ROLLOUT_TIME),
             output: CycleOutput {
                 setpoint: AxisSetpoint {
                     position: position.into(),
@@ -392,7 +395,9 @@ impl<M: OutputModel> Mpmca<M> {
                 .build(&mut self.qp, &x0, &self.lin, &self.reference);
             let solve_budget = budget.map(|b| {
                 b.saturating_sub(clock.now().saturating_sub(start))
-                    .saturating_sub(self.post_solve_reserve)
+                    .saturating_sub(
+                        self.post_solve_time.estimate() + self.braking_rollout_time.estimate(),
+                    )
             });
             report = self
                 .solver
@@ -409,6 +414,7 @@ impl<M: OutputModel> Mpmca<M> {
             self.iterate_valid = false;
         }
         let solved_at = clock.now();
+        let mut braking_time = None;
         let converged = report.status == SolveStatus::Converged && self.work.is_finite();
         let source = if converged {
             self.failed_cycles = 0;
@@ -420,9 +426,11 @@ impl<M: OutputModel> Mpmca<M> {
                 // `plan` holds the shifted previous plan rolled out from x0.
                 PlanSource::ShiftedPlan
             } else {
+                let t0 = clock.now();
                 self.rollout(&x0, Rollout::Braking);
                 self.plan.x.copy_from_slice(&self.work.x);
                 self.plan.u.copy_from_slice(&self.work.u);
+                braking_time = Some(clock.now().saturating_sub(t0));
                 PlanSource::Braking
             }
         };
@@ -475,7 +483,11 @@ impl<M: OutputModel> Mpmca<M> {
         let end = clock.now();
         if budget.is_some() {
             let post = end.saturating_sub(solved_at);
-            self.post_solve_reserve = post.max(self.post_solve_reserve.mul_f64(0.99));
+            if let Some(b) = braking_time {
+                self.braking_rollout_time.observe(b);
+            }
+            self.post_solve_time
+                .observe(post.saturating_sub(braking_time.unwrap_or_default()));
         }
         self.output.cycle_time = end.saturating_sub(start);
         Ok(&self.output)
