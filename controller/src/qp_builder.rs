@@ -26,8 +26,8 @@ pub struct QpBuilder {
     x_lo: StateVector,
     x_hi: StateVector,
     u_max: InputVector,
-    brake_accel: AxisVector,
-    chord_speeds: [AxisVector; BRAKE_CHORDS],
+    /// The braking rows of every state (see [`Self::brake_rows`]).
+    brake: [BrakeRow; NB],
     terminal: TerminalConstraint,
 }
 
@@ -87,7 +87,14 @@ impl QpBuilder {
             x_lo[IV + i] = -l.velocity_max[i];
             x_hi[IV + i] = l.velocity_max[i];
         }
+        let brake_accel = AxisVector::from_column_slice(&l.acceleration_max)
+            * config.braking.acceleration_fraction;
+        let chord_speeds = config
+            .braking
+            .chord_speed_fractions
+            .map(|f| AxisVector::from_column_slice(&l.velocity_max) * f);
         Self {
+            brake: brake_rows(&x_lo, &x_hi, &brake_accel, &chord_speeds),
             grid,
             om,
             wy: OutputVector::from_iterator(w.output.iter().map(|v| sq(*v))),
@@ -98,13 +105,7 @@ impl QpBuilder {
             x_lo,
             x_hi,
             u_max: InputVector::from_column_slice(&l.acceleration_max),
-            brake_accel: AxisVector::from_column_slice(&l.acceleration_max)
-                * config.braking.acceleration_fraction,
             terminal: config.terminal_constraint,
-            chord_speeds: config
-                .braking
-                .chord_speed_fractions
-                .map(|f| AxisVector::from_column_slice(&l.velocity_max) * f),
         }
     }
 
@@ -190,7 +191,7 @@ impl QpBuilder {
         for s in qp.state.iter_mut().skip(1) {
             s.lo = self.x_lo;
             s.hi = self.x_hi;
-            s.brake = self.brake_rows();
+            s.brake = self.brake;
         }
         if self.terminal == TerminalConstraint::Rest {
             let s = &mut qp.state[n];
@@ -205,26 +206,32 @@ impl QpBuilder {
     /// direction, the chords of the boundary q̇² = 2·a_b·(distance) between consecutive speeds
     /// 0, s_1, …, s_4.
     pub fn brake_rows(&self) -> [BrakeRow; NB] {
-        let mut rows = [BrakeRow::INACTIVE; NB];
-        for i in 0..N_AXES {
-            if !self.x_hi[i].is_finite() {
-                continue;
-            }
-            let a = self.brake_accel[i];
-            for c in 0..BRAKE_CHORDS {
-                let s0 = if c == 0 {
-                    0.0
-                } else {
-                    self.chord_speeds[c - 1][i]
-                };
-                let s1 = self.chord_speeds[c][i];
-                let base = 2 * BRAKE_CHORDS * i;
-                rows[base + c] = chord(i, a, s0, s1, self.x_hi[i], 1.0);
-                rows[base + BRAKE_CHORDS + c] = chord(i, a, s0, s1, self.x_lo[i], -1.0);
-            }
-        }
-        rows
+        self.brake
     }
+}
+
+/// See [`QpBuilder::brake_rows`]: braking acceleration a_b and chord speeds s_c per axis.
+fn brake_rows(
+    x_lo: &StateVector,
+    x_hi: &StateVector,
+    brake_accel: &AxisVector,
+    chord_speeds: &[AxisVector; BRAKE_CHORDS],
+) -> [BrakeRow; NB] {
+    let mut rows = [BrakeRow::INACTIVE; NB];
+    for i in 0..N_AXES {
+        if !x_hi[i].is_finite() {
+            continue;
+        }
+        let a = brake_accel[i];
+        for c in 0..BRAKE_CHORDS {
+            let s0 = if c == 0 { 0.0 } else { chord_speeds[c - 1][i] };
+            let s1 = chord_speeds[c][i];
+            let base = 2 * BRAKE_CHORDS * i;
+            rows[base + c] = chord(i, a, s0, s1, x_hi[i], 1.0);
+            rows[base + BRAKE_CHORDS + c] = chord(i, a, s0, s1, x_lo[i], -1.0);
+        }
+    }
+    rows
 }
 
 /// The chord of the boundary of the convex braking set {σv ≤ √(2a·σ(limit − q))} (σ = +1
