@@ -1,6 +1,7 @@
 //! `cuebench bench mpc`: the MPMCA's cycle time at the paper configuration, closed with an ideal
 //! plant (the next measured state is the set-point), on a synthetic reference (sum of sines and
-//! doublets on every channel, predicted perfectly). Prints p50/p99/max per cycle, QP iterations
+//! doublets on every channel, predicted perfectly) or on a scenario's vehicle (its reference and
+//! its own prediction, e.g. the recorded hover with PMP). Prints p50/p99/max per cycle, QP iterations
 //! and statuses, and Clarabel on a subsample of the same QPs (time ratio and agreement).
 
 use std::collections::BTreeMap;
@@ -15,6 +16,8 @@ use controller::{
     AdmmSettings, AdmmSolver, AlmSettings, AlmSolver, ClarabelSolver, Clock, CycleInput, MpcConfig,
     Mpmca, QpSolver, StandInModel,
 };
+use cuebench::scenario::resolve;
+use cuebench::vehicle::Vehicle;
 use serde::Serialize;
 
 #[derive(clap::Args)]
@@ -35,7 +38,13 @@ pub struct Args {
     /// build leave, less a reserve for the rest of the step.
     #[arg(long, default_value_t = 10.0)]
     pub budget_ms: f64,
-    /// Reference amplitude scale (1: moderate cues, a few m/s² and tenths of rad/s).
+    /// Reference: `synthetic` (sum of sines and doublets, predicted perfectly) or a scenario
+    /// name or file whose vehicle drives the bench (reference and prediction as the scenario
+    /// makes them; `hover-recorded` is the paper's hover). Only the vehicle part of a scenario
+    /// is used: the controller keeps the paper configuration below.
+    #[arg(long, default_value = "synthetic")]
+    pub reference: String,
+    /// Synthetic reference amplitude scale (1: moderate cues, a few m/s² and tenths of rad/s).
     #[arg(long, default_value_t = 1.0)]
     pub amplitude: f64,
     /// Terminal constraint: `free` (the default, as in the paper) or `rest` (q̇_N = 0).
@@ -65,6 +74,10 @@ pub struct Args {
     /// ADMM constraint screening fraction (≥ 1: no screening).
     #[arg(long, default_value_t = AdmmSettings::default().screen_fraction)]
     pub screen_fraction: f64,
+    /// Failed cycles in a row during which the shifted previous plan is followed before the
+    /// controller brakes (default: the controller's).
+    #[arg(long)]
+    pub cycles_before_braking: Option<usize>,
     /// Also write one CSV row per cycle (time, iterations, factorisations, status, source).
     #[arg(long)]
     pub series: Option<std::path::PathBuf>,
@@ -100,6 +113,56 @@ fn reference(t: f64, amplitude: f64) -> OutputVector {
     })
 }
 
+/// Where the bench's reference and prediction come from.
+enum ReferenceSource {
+    Synthetic { amplitude: f64 },
+    Vehicle(Box<Vehicle>),
+}
+
+impl ReferenceSource {
+    /// The synthetic reference, or the vehicle of scenario `name` (checked against the horizon
+    /// `n` and cycle time `dt`).
+    fn new(name: &str, amplitude: f64, n: usize, dt: f64) -> anyhow::Result<Self> {
+        if name == "synthetic" {
+            return Ok(Self::Synthetic { amplitude });
+        }
+        let context = |e: &dyn std::fmt::Display| anyhow::anyhow!("--reference {name}: {e}");
+        let scenario = resolve(name).map_err(|e| context(&e))?;
+        // One probe cycle for the prediction's shape; the bench then starts from cycle 0.
+        let mut probe = Vehicle::from_scenario(&scenario).map_err(|e| context(&e))?;
+        let frame = probe.next_cycle();
+        if (frame.prediction_dt - dt).abs() > 1e-12 || frame.prediction.len() < n {
+            anyhow::bail!(
+                "--reference {name}: the scenario predicts {} rows {} s apart; the bench needs \
+                 {n} rows {dt} s apart (the controller's horizon and cycle)",
+                frame.prediction.len(),
+                frame.prediction_dt
+            );
+        }
+        let vehicle = Vehicle::from_scenario(&scenario).map_err(|e| context(&e))?;
+        Ok(Self::Vehicle(Box::new(vehicle)))
+    }
+
+    /// The reference prediction of cycle `cycle` (sample 0: the reference now).
+    fn fill(&mut self, cycle: usize, dt: f64, prediction: &mut [OutputVector]) {
+        match self {
+            Self::Synthetic { amplitude } => {
+                let t = cycle as f64 * dt;
+                for (k, p) in prediction.iter_mut().enumerate() {
+                    *p = reference(t + k as f64 * dt, *amplitude);
+                }
+            }
+            Self::Vehicle(v) => {
+                let frame = v.next_cycle();
+                for (p, row) in prediction.iter_mut().zip(&frame.prediction) {
+                    *p = OutputVector::from(*row);
+                }
+                prediction[0] = OutputVector::from(frame.reference);
+            }
+        }
+    }
+}
+
 #[derive(Serialize)]
 struct Percentiles {
     p50_ms: f64,
@@ -121,6 +184,7 @@ fn percentiles(v: &mut [f64]) -> Percentiles {
 struct Summary {
     riccati_factorisation: Percentiles,
     horizon_steps: usize,
+    reference: String,
     cycles: usize,
     solver: &'static str,
     cycle_time: Percentiles,
@@ -157,11 +221,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "free" => TerminalConstraint::Free,
         other => anyhow::bail!("--terminal: expected `rest` or `free`, got `{other}`"),
     };
-    let config = MpcConfig {
+    let mut config = MpcConfig {
         horizon_steps: args.n,
         terminal_constraint,
         ..MpcConfig::default()
     };
+    if let Some(c) = args.cycles_before_braking {
+        config.fallback.cycles_before_braking = c;
+    }
     config.validate()?;
     let neutral = AxisVector::from_column_slice(&config.neutral[..N_AXES]);
     match args.model.as_str() {
@@ -239,11 +306,9 @@ fn run_with<M: controller::OutputModel>(
     let mut clarabel_statuses = BTreeMap::new();
     let mut rel_err_max: f64 = 0.0;
     let mut clarabel = ClarabelSolver::default();
+    let mut source = ReferenceSource::new(&args.reference, args.amplitude, n, dt)?;
     for cycle in 0..args.cycles {
-        let t = cycle as f64 * dt;
-        for (k, p) in prediction.iter_mut().enumerate() {
-            *p = reference(t + k as f64 * dt, args.amplitude);
-        }
+        source.fill(cycle, dt, &mut prediction);
         let input = CycleInput {
             position: q,
             velocity: v,
@@ -331,6 +396,7 @@ fn run_with<M: controller::OutputModel>(
     let summary = Summary {
         riccati_factorisation: percentiles(&mut factor_times),
         horizon_steps: n,
+        reference: args.reference.clone(),
         cycles: args.cycles,
         solver: solver_name,
         cycle_time: percentiles(&mut cycle_times),
@@ -364,8 +430,8 @@ fn run_with<M: controller::OutputModel>(
             )
         };
         println!(
-            "MPMCA bench: N = {n}, {} cycles, solver {}",
-            args.cycles, summary.solver
+            "MPMCA bench: N = {n}, {} cycles, reference {}, solver {}",
+            args.cycles, summary.reference, summary.solver
         );
         println!("  cycle time  {}", p(&summary.cycle_time));
         println!("  solve time  {}", p(&summary.solve_time));
