@@ -95,6 +95,9 @@ impl AlmSettings {
 /// Woodbury correction) before the Hessian is factorised again.
 pub const MAX_CORRECTIONS: usize = 12;
 
+/// The first bracket of the line search: τ ∈ [0, 4] (the Newton point is τ = 1).
+const LINE_SEARCH_START_MAX: f64 = 4.0;
+
 /// −1 below the lower bound, +1 above the upper bound, 0 inside.
 #[inline]
 fn side(v: f64, lo: f64, hi: f64) -> i8 {
@@ -267,6 +270,21 @@ impl AlmSolver {
         }
     }
 
+    /// c'w ← c'w + τ·(c'w_newton − c'w) and the active pattern there, in one pass.
+    fn advance_rows(&mut self, tau: f64) {
+        for ((((c, &cn), a), &q), (&lo, &hi)) in self
+            .cw
+            .iter_mut()
+            .zip(&self.cw_newton)
+            .zip(self.active.iter_mut())
+            .zip(&self.lambda_mu)
+            .zip(self.lo.iter().zip(&self.hi))
+        {
+            *c += (cn - *c) * tau;
+            *a = side(*c + q, lo, hi);
+        }
+    }
+
     /// Linear terms (λ_i − μ_i·bound_i)·c_i of the active rows into (lin_x, lin_u).
     fn set_linear_terms(&mut self, qp: &StageQp) {
         let rows = RowArrays {
@@ -320,6 +338,38 @@ impl AlmSolver {
         }
     }
 
+    /// [`Self::collect_line_rows`] for τ_max = [`LINE_SEARCH_START_MAX`], and in the same pass
+    /// over the rows f's directional derivative along the step from the model's optimality:
+    /// m'(1) = 0 with m'' = d'Hd + Σ_active μ s², so f'(0) = −m'' − Σ_active μ s e₀ (`curv` is
+    /// d'H_f d).
+    fn collect_line_rows_and_slope(&mut self, curv: f64) -> f64 {
+        self.line_rows.clear();
+        let tau_max = LINE_SEARCH_START_MAX;
+        let mut g0 = -curv;
+        for (((((&c, &cn), &q), &mu), &a), (&lo, &hi)) in self
+            .cw
+            .iter()
+            .zip(&self.cw_newton)
+            .zip(&self.lambda_mu)
+            .zip(&self.mu)
+            .zip(&self.active)
+            .zip(self.lo.iter().zip(&self.hi))
+        {
+            let s = cn - c;
+            let v0 = c + q;
+            if a != 0 {
+                let e = v0 - v0.clamp(lo, hi);
+                g0 -= mu * s * (s + e);
+            }
+            let v1 = v0 + tau_max * s;
+            let inside = (v0 >= lo) & (v0 <= hi) & (v1 >= lo) & (v1 <= hi);
+            if !inside {
+                self.line_rows.push([v0, s, lo, hi, mu]);
+            }
+        }
+        g0
+    }
+
     /// φ'(τ) along the step from the current iterate to the Newton point, and its slope, where
     /// `g0` is f's directional derivative and `curv` its curvature along the step (rows from
     /// [`Self::collect_line_rows`]).
@@ -338,9 +388,9 @@ impl AlmSolver {
 
     /// The exact minimiser τ* > 0 of the piecewise quadratic φ along the step: the root of the
     /// nondecreasing piecewise linear φ'. Returns None when the step is no descent direction.
+    /// The rows must have been collected for τ_max = [`LINE_SEARCH_START_MAX`].
     fn line_search(&mut self, g0: f64, curv: f64) -> Option<f64> {
-        let mut tau_max = 4.0;
-        self.collect_line_rows(tau_max);
+        let mut tau_max = LINE_SEARCH_START_MAX;
         let (g_start, _) = self.derivative(0.0, g0, curv);
         if g_start >= 0.0 {
             return None;
@@ -640,26 +690,8 @@ impl QpSolver for AlmSolver {
                     inner_done = true;
                     1.0
                 } else {
-                    // f's directional derivative from the model's optimality along the step:
-                    // m'(1) = 0 with m'' = d'Hd + Σ_active μ s², so f'(0) = −m'' − Σ_active μ s e₀.
                     let curv = self.curvature(qp, sol);
-                    let mut g0 = -curv;
-                    for (((((&c, &cn), &q), &mu), &a), (&lo, &hi)) in self
-                        .cw
-                        .iter()
-                        .zip(&self.cw_newton)
-                        .zip(&self.lambda_mu)
-                        .zip(&self.mu)
-                        .zip(&self.active)
-                        .zip(self.lo.iter().zip(&self.hi))
-                    {
-                        if a != 0 {
-                            let s = cn - c;
-                            let v = c + q;
-                            let e = v - v.clamp(lo, hi);
-                            g0 -= mu * s * (s + e);
-                        }
-                    }
+                    let g0 = self.collect_line_rows_and_slope(curv);
                     match self.line_search(g0, curv) {
                         Some(t) => t,
                         None => {
@@ -675,14 +707,13 @@ impl QpSolver for AlmSolver {
                         let dx = (self.xt[k + 1] - sol.x[k + 1]) * tau;
                         sol.x[k + 1] += dx;
                     }
-                    for (c, &cn) in self.cw.iter_mut().zip(&self.cw_newton) {
-                        *c += (cn - *c) * tau;
-                    }
+                    self.advance_rows(tau);
+                } else {
+                    self.pattern();
                 }
                 if !sol.is_finite() {
                     return finish(report, SolveStatus::NonFinite);
                 }
-                self.pattern();
                 self.step_time
                     .observe(clock.now().saturating_sub(step_start));
             }
