@@ -124,6 +124,60 @@ fn axpy<const L: usize>(y: &mut [f64; L], a: f64, x: &[f64; L]) {
     }
 }
 
+/// First row of the block (q, q̇ or OM states) that column `c` of a symmetric state matrix
+/// belongs to: the rows from there on are computed, the ones above are mirrored.
+#[inline(always)]
+fn block_start(c: usize) -> usize {
+    if c < IV {
+        0
+    } else if c < IO {
+        IV
+    } else {
+        IO
+    }
+}
+
+/// y[S..] += a·x[S..] (fixed bounds: vectorised by the compiler).
+#[inline(always)]
+fn axpy_from<const S: usize>(y: &mut [f64; NX], a: f64, x: &[f64; NX]) {
+    for r in S..NX {
+        y[r] += a * x[r];
+    }
+}
+
+/// Rows S.. of column c of H_xx = Q + A'F, with `v` = F[:, c] and `q` = Q[:, c] (A is the
+/// double integrator plus the OM rows `a_om_t`).
+#[inline(always)]
+fn hxx_column<const S: usize>(
+    col: &mut [f64; NX],
+    q: &[f64; NX],
+    v: &[f64; NX],
+    dt: f64,
+    a_om_t: &[[f64; NX]; N_OM],
+) {
+    col[S..].copy_from_slice(&q[S..]);
+    for i in 0..N_AXES {
+        if i >= S {
+            col[i] += v[i];
+        }
+        if IV + i >= S {
+            col[IV + i] += dt * v[i] + v[IV + i];
+        }
+    }
+    for l in 0..N_OM {
+        axpy_from::<S>(col, v[IO + l], &a_om_t[l]);
+    }
+}
+
+/// Rows S.. of column c of P = H_xx − M'M (`m`: the rows of M = L⁻¹H_ux).
+#[inline(always)]
+fn p_column<const S: usize>(col: &mut [f64; NX], hxx: &[f64; NX], m: &[[f64; NX]; NU], c: usize) {
+    col[S..].copy_from_slice(&hxx[S..]);
+    for mi in m {
+        axpy_from::<S>(col, -mi[c], mi);
+    }
+}
+
 fn add_brake_rows(q: &mut StateMatrix, rows: &[BrakeRow; NB], w: &SVector<f64, NB>) {
     for (j, row) in rows.iter().enumerate() {
         let wj = w[j];
@@ -237,14 +291,12 @@ impl Riccati {
             let sc = &cost.s.data.0;
             for c in 0..NX {
                 let v = &f[c];
-                let col = &mut hxx[c];
-                *col = qc[c];
-                for i in 0..N_AXES {
-                    col[i] += v[i];
-                    col[IV + i] += dt * v[i] + v[IV + i];
-                }
-                for l in 0..N_OM {
-                    axpy(col, v[IO + l], &a_om_t[l]);
+                // H_xx and P are symmetric: only the rows of column c from its block on (see
+                // `block_start`) are computed, and mirrored below.
+                match block_start(c) {
+                    0 => hxx_column::<0>(&mut hxx[c], &qc[c], v, dt, &a_om_t),
+                    IV => hxx_column::<IV>(&mut hxx[c], &qc[c], v, dt, &a_om_t),
+                    _ => hxx_column::<IO>(&mut hxx[c], &qc[c], v, dt, &a_om_t),
                 }
                 let mut bu = [0.0; NU];
                 for i in 0..NU {
@@ -320,24 +372,23 @@ impl Riccati {
             if k > 0 {
                 let pm = &mut p.data.0;
                 for c in 0..NX {
-                    let col = &mut pm[c];
-                    *col = hxx[c];
-                    for mi in &m {
-                        axpy(col, -mi[c], mi);
+                    match block_start(c) {
+                        0 => p_column::<0>(&mut pm[c], &hxx[c], &m, c),
+                        IV => p_column::<IV>(&mut pm[c], &hxx[c], &m, c),
+                        _ => p_column::<IO>(&mut pm[c], &hxx[c], &m, c),
+                    }
+                }
+                // The rows above each column's block from the columns computed in full there.
+                for c in IV..NX {
+                    for r in 0..block_start(c) {
+                        pm[c][r] = pm[r][c];
                     }
                 }
                 for i in 0..NX {
                     pm[i][i] += shift.x_diag[k][i];
                 }
+                // Symmetric terms: P stays exactly symmetric.
                 add_brake_rows(&mut p, &qp.state[k].brake, &shift.brake_weight[k]);
-                let pm = &mut p.data.0;
-                for c in 0..NX {
-                    for r in (c + 1)..NX {
-                        let v = 0.5 * (pm[c][r] + pm[r][c]);
-                        pm[c][r] = v;
-                        pm[r][c] = v;
-                    }
-                }
             }
             self.gain[k] = GainMatrix::from_fn(|i, c| kt[i][c]);
             self.chol[k] = chol;
