@@ -99,6 +99,24 @@ fn bench(c: &mut Criterion) {
             alm.solve(black_box(&qp), &mut cold, &clock, None)
         })
     });
+    let config = MpcConfig::default();
+    let builder = controller::qp_builder::QpBuilder::new(&config);
+    let neutral = AxisVector::from_column_slice(&config.neutral[..N_AXES]);
+    let model = StandInModel::new(neutral);
+    let lin: Vec<_> = (0..n)
+        .map(|k| {
+            let (x, u) = (solution.x[k], solution.u[k]);
+            let q = x.fixed_rows::<N_AXES>(0).into_owned();
+            let v = x.fixed_rows::<N_AXES>(IV).into_owned();
+            let jac = controller::OutputModel::output_jacobians(&model, &q, &v, &u);
+            controller::qp_builder::LinearOutput::new(&jac, &x, &u)
+        })
+        .collect();
+    let reference = vec![OutputVector::new(0.3, -0.2, 9.81, 0.01, 0.02, -0.01); n];
+    let mut built = StageQp::zeros(n);
+    group.bench_function("qp_build_409", |b| {
+        b.iter(|| builder.build(&mut built, black_box(&qp.x0), &lin, &reference))
+    });
     group.finish();
 }
 

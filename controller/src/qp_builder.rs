@@ -10,6 +10,7 @@ use crate::grid::TimeGrid;
 use crate::oscillation_model::DiscreteOm;
 use crate::output_model::OutputJacobians;
 use crate::qp::{BrakeRow, StageQp};
+use crate::riccati::axpy;
 
 /// Constant data derived once from the configuration.
 #[derive(Clone, Debug)]
@@ -146,6 +147,39 @@ impl QpBuilder {
         lin: &[LinearOutput],
         reference: &[OutputVector],
     ) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+                // SAFETY: the CPU supports the features the function is compiled for.
+                return unsafe { self.build_avx2_fma(qp, x0, lin, reference) };
+            }
+        }
+        self.build_portable(qp, x0, lin, reference)
+    }
+
+    /// [`Self::build`] compiled for AVX2 and FMA (chosen at run time when the CPU has them;
+    /// the same arithmetic: Rust never fuses a multiply and an add on its own).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn build_avx2_fma(
+        &self,
+        qp: &mut StageQp,
+        x0: &StateVector,
+        lin: &[LinearOutput],
+        reference: &[OutputVector],
+    ) {
+        self.build_portable(qp, x0, lin, reference)
+    }
+
+    /// [`Self::build`] for the baseline target.
+    #[inline(always)]
+    fn build_portable(
+        &self,
+        qp: &mut StageQp,
+        x0: &StateVector,
+        lin: &[LinearOutput],
+        reference: &[OutputVector],
+    ) {
         let n = self.stages();
         qp.x0 = *x0;
         for k in 0..n {
@@ -160,22 +194,59 @@ impl QpBuilder {
             ao += om.a;
             d.b_om = om.b * l.ju.fixed_rows::<3>(0);
             d.c_om = om.b * l.e.fixed_rows::<3>(0);
-            // Cost (8) with the OM output (14).
+            // Cost (8) with the OM output (14): its rank-6 part is Z'Z with Z = W^½·Cy, and
+            // V = W^½·Dy, W^½·(ey − ŷ) likewise, built row by row as fixed-length axpys (Q and
+            // R come out exactly symmetric).
             let (cy, dy, ey) = self.om_output(k, l);
-            let mut cyw = cy.transpose();
-            let mut dyw = dy.transpose();
-            for j in 0..NY {
-                let wj = self.wy[j] * w2;
-                cyw.column_mut(j).scale_mut(wj);
-                dyw.column_mut(j).scale_mut(wj);
-            }
             let err = ey - reference[k];
+            let mut z = [[0.0; NX]; NY];
+            let mut v = [[0.0; NU]; NY];
+            let mut e = [0.0; NY];
+            let cyd = &cy.data.0;
+            let dyd = &dy.data.0;
+            for j in 0..NY {
+                let sw = (self.wy[j] * w2).sqrt();
+                for col in 0..NX {
+                    z[j][col] = sw * cyd[col][j];
+                }
+                for i in 0..NU {
+                    v[j][i] = sw * dyd[i][j];
+                }
+                e[j] = sw * err[j];
+            }
             let c = &mut qp.cost[k];
-            c.q = cyw * cy;
-            c.s = cyw * dy;
-            c.r = dyw * dy;
-            c.qv = cyw * err;
-            c.rv = dyw * err;
+            // Column-major storage: `data.0[column][row]`.
+            let qd = &mut c.q.data.0;
+            for col in 0..NX {
+                let mut out = [0.0; NX];
+                for zj in &z {
+                    axpy(&mut out, zj[col], zj);
+                }
+                qd[col] = out;
+            }
+            let sd = &mut c.s.data.0;
+            for i in 0..NU {
+                let mut out = [0.0; NX];
+                for j in 0..NY {
+                    axpy(&mut out, v[j][i], &z[j]);
+                }
+                sd[i] = out;
+            }
+            let rd = &mut c.r.data.0;
+            for i in 0..NU {
+                let mut out = [0.0; NU];
+                for vj in &v {
+                    axpy(&mut out, vj[i], vj);
+                }
+                rd[i] = out;
+            }
+            let (mut qv, mut rv) = ([0.0; NX], [0.0; NU]);
+            for j in 0..NY {
+                axpy(&mut qv, e[j], &z[j]);
+                axpy(&mut rv, e[j], &v[j]);
+            }
+            c.qv = StateVector::from(qv);
+            c.rv = InputVector::from(rv);
             for i in 0..NX {
                 c.q[(i, i)] += w2 * self.wx[i];
                 c.qv[i] -= w2 * self.wx[i] * self.neutral[i];

@@ -118,7 +118,7 @@ pub struct Riccati {
 
 /// y += a·x on fixed-length arrays (vectorised by the compiler).
 #[inline(always)]
-fn axpy<const L: usize>(y: &mut [f64; L], a: f64, x: &[f64; L]) {
+pub(crate) fn axpy<const L: usize>(y: &mut [f64; L], a: f64, x: &[f64; L]) {
     for (yi, xi) in y.iter_mut().zip(x.iter()) {
         *yi += a * xi;
     }

@@ -24,6 +24,21 @@ pub fn neutral_axes(config: &MpcConfig) -> AxisVector {
 /// dynamically consistent rollout through the stand-in model, and a large random reference
 /// (so input, velocity and braking bounds become active).
 pub fn random_qp(config: &MpcConfig, seed: u64, reference_amplitude: f64) -> StageQp {
+    let p = random_problem(config, seed, reference_amplitude);
+    let mut qp = StageQp::zeros(p.lin.len());
+    QpBuilder::new(config).build(&mut qp, &p.x0, &p.lin, &p.reference);
+    qp
+}
+
+/// What [`random_qp`] builds its QP from.
+pub struct RandomProblem {
+    pub x0: StateVector,
+    pub lin: Vec<LinearOutput>,
+    pub reference: Vec<OutputVector>,
+}
+
+/// The initial state, linearisations and reference of [`random_qp`].
+pub fn random_problem(config: &MpcConfig, seed: u64, reference_amplitude: f64) -> RandomProblem {
     let mut rng = StdRng::seed_from_u64(seed);
     let builder = QpBuilder::new(config);
     let n = builder.stages();
@@ -89,9 +104,7 @@ pub fn random_qp(config: &MpcConfig, seed: u64, reference_amplitude: f64) -> Sta
             })
         })
         .collect();
-    let mut qp = StageQp::zeros(n);
-    builder.build(&mut qp, &x0, &lin, &reference);
-    qp
+    RandomProblem { x0, lin, reference }
 }
 
 /// ‖a − b‖₂ / ‖b‖₂ over the stacked inputs and over the stacked states.

@@ -1,0 +1,63 @@
+//! The QP builder's stage costs against the textbook products of eq. (8) with the OM output
+//! (14): Q = Cy'W Cy + Wx, S = Cy'W Dy, R = Dy'W Dy + Wu, q = Cy'W(ey − ŷ) − Wx x̂,
+//! r = Dy'W(ey − ŷ), with W = 2·(grid weight)·Wy, computed here with nalgebra's products
+//! (the builder forms them as row axpys of W^½·Cy).
+
+mod common;
+
+use controller::dims::*;
+use controller::qp::StageQp;
+use controller::qp_builder::QpBuilder;
+
+fn max_abs<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R, C>) -> f64 {
+    m.amax()
+}
+
+#[test]
+fn stage_costs_are_the_weighted_output_products_of_eq_8() {
+    let config = common::config_with_horizon(40);
+    let builder = QpBuilder::new(&config);
+    let w = &config.weights;
+    for seed in 0..3 {
+        let p = common::random_problem(&config, seed, 3.0);
+        let n = p.lin.len();
+        let mut qp = StageQp::zeros(n);
+        builder.build(&mut qp, &p.x0, &p.lin, &p.reference);
+        for k in 0..n {
+            let (cy, dy, ey) = builder.om_output(k, &p.lin[k]);
+            let w2 = 2.0 * builder.grid.weight[k];
+            let wy = OutputVector::from_fn(|j, _| w2 * w.output[j] * w.output[j]);
+            let wm = nalgebra::SMatrix::<f64, NY, NY>::from_diagonal(&wy);
+            let mut q = cy.transpose() * wm * cy;
+            let mut qv = cy.transpose() * wm * (ey - p.reference[k]);
+            for i in 0..2 * N_AXES {
+                let wx = w2 * w.state[i] * w.state[i];
+                q[(i, i)] += wx;
+                qv[i] -= wx * config.neutral[i];
+            }
+            let s = cy.transpose() * wm * dy;
+            let mut r = dy.transpose() * wm * dy;
+            for i in 0..NU {
+                r[(i, i)] += w2 * w.input[i] * w.input[i];
+            }
+            let rv = dy.transpose() * wm * (ey - p.reference[k]);
+            let c = &qp.cost[k];
+            let close = |got: f64, want: f64, scale: f64| (got - want).abs() <= 1e-12 * scale;
+            for (name, got, want, scale) in [
+                ("Q", max_abs(&(c.q - q)), 0.0, max_abs(&q)),
+                ("S", max_abs(&(c.s - s)), 0.0, max_abs(&s)),
+                ("R", max_abs(&(c.r - r)), 0.0, max_abs(&r)),
+                ("q", max_abs(&(c.qv - qv)), 0.0, max_abs(&qv)),
+                ("r", max_abs(&(c.rv - rv)), 0.0, max_abs(&rv)),
+            ] {
+                assert!(
+                    close(got, want, scale.max(1e-300)),
+                    "seed {seed} stage {k}: {name} differs by {got:e} (scale {scale:e})"
+                );
+            }
+            // The row products make Q and R exactly symmetric.
+            assert_eq!(c.q, c.q.transpose(), "seed {seed} stage {k}");
+            assert_eq!(c.r, c.r.transpose(), "seed {seed} stage {k}");
+        }
+    }
+}
