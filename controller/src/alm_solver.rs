@@ -120,6 +120,10 @@ pub struct AlmSolver {
     lambda: Vec<f64>,
     /// λ_i/μ_i (changes only with the multipliers and penalties).
     lambda_mu: Vec<f64>,
+    /// Initial penalties of the rows, for the bounds they were computed from.
+    mu_initial: Vec<f64>,
+    initial_lo: Vec<f64>,
+    initial_hi: Vec<f64>,
     /// c_i'w at the current iterate.
     cw: Vec<f64>,
     /// c_i'w at the Newton point.
@@ -172,6 +176,9 @@ impl AlmSolver {
             mu: Vec::new(),
             lambda: Vec::new(),
             lambda_mu: Vec::new(),
+            mu_initial: Vec::new(),
+            initial_lo: Vec::new(),
+            initial_hi: Vec::new(),
             cw: Vec::new(),
             cw_newton: Vec::new(),
             active_factored: Vec::new(),
@@ -233,11 +240,18 @@ impl AlmSolver {
             v.resize(m, 0.0);
         }
         let ok = self.layout.bounds(qp, &mut self.lo, &mut self.hi);
-        for ((mu, &lo), &hi) in self.mu.iter_mut().zip(&self.lo).zip(&self.hi) {
-            // A row without a finite bound is inert; any positive μ keeps λ/μ defined.
-            let w = row_weight(lo, hi);
-            *mu = if w > 0.0 { mu0 * w } else { 1.0 };
+        // The initial penalties depend only on the bounds, which rarely change between cycles.
+        if self.mu_initial.len() != m || self.initial_lo != self.lo || self.initial_hi != self.hi {
+            self.mu_initial.resize(m, 0.0);
+            for ((mu, &lo), &hi) in self.mu_initial.iter_mut().zip(&self.lo).zip(&self.hi) {
+                // A row without a finite bound is inert; any positive μ keeps λ/μ defined.
+                let w = row_weight(lo, hi);
+                *mu = if w > 0.0 { mu0 * w } else { 1.0 };
+            }
+            self.initial_lo.clone_from(&self.lo);
+            self.initial_hi.clone_from(&self.hi);
         }
+        self.mu.copy_from_slice(&self.mu_initial);
         self.layout.gather_duals(sol, &mut self.lambda);
         self.update_lambda_mu();
         self.active.resize(m, 0);
@@ -732,24 +746,32 @@ impl QpSolver for AlmSolver {
                 let v = c + *q;
                 let p = v.clamp(lo, hi);
                 let r = (c - p).abs();
-                *l = *mu * (v - p);
+                let d = v - p;
+                *l = *mu * d;
                 residual = residual.max(r);
-                if r > st.eps_abs && r > st.residual_decrease * *prev {
+                *q = if r > st.eps_abs && r > st.residual_decrease * *prev {
                     *mu = (*mu * st.penalty_growth).min(st.penalty_max * row_weight(lo, hi));
-                }
-                *q = *l / *mu;
+                    *l / *mu
+                } else {
+                    // λ/μ = v − Π(v) for an unchanged penalty (no division).
+                    d
+                };
                 *prev = r;
             }
             report.primal_residual = residual;
             if residual <= st.eps_abs {
                 self.store_duals(sol);
+                // On a fresh factorisation the Newton point is exact up to its rounding; only
+                // low-rank corrections call for the stationarity check (and its cost).
+                if self.changed.is_empty() {
+                    return finish(report, SolveStatus::Converged);
+                }
                 let (dual, scale) = qp.stationarity(sol);
                 report.dual_residual = dual;
                 if !dual.is_finite() {
                     return finish(report, SolveStatus::NonFinite);
                 }
-                let corrected = !self.changed.is_empty();
-                if dual <= st.eps_dual_rel * scale.max(1.0) || !corrected {
+                if dual <= st.eps_dual_rel * scale.max(1.0) {
                     return finish(report, SolveStatus::Converged);
                 }
                 polish = true;

@@ -33,7 +33,8 @@ pub struct SolveReport {
     pub solve_time: Duration,
     /// Final primal residual (∞-norm, constraint units).
     pub primal_residual: f64,
-    /// Final dual residual (∞-norm, cost-gradient units).
+    /// Final dual residual (∞-norm, cost-gradient units); NaN when the solver did not compute
+    /// it (the ALM checks it only when its last Newton steps used low-rank corrections).
     pub dual_residual: f64,
 }
 
