@@ -133,8 +133,10 @@ pub struct AlmSolver {
     active: Vec<i8>,
     /// Penalties of the rows at the current factorisation.
     mu_factored: Vec<f64>,
-    /// Rows whose Hessian term differs from the factorisation's, with the difference σ_j.
+    /// Rows whose Hessian term differs from the factorisation's, with the difference σ_j (kept
+    /// by [`Self::pattern`]), and whether they were at most [`MAX_CORRECTIONS`].
     changed: Vec<(usize, f64)>,
+    changes_fit: bool,
     /// Correction columns w_j = −G c_j for rows j (`column_rows`), valid for the current
     /// factorisation.
     column_rows: Vec<usize>,
@@ -185,6 +187,7 @@ impl AlmSolver {
             active: Vec::new(),
             mu_factored: Vec::new(),
             changed: Vec::with_capacity(MAX_CORRECTIONS + 1),
+            changes_fit: true,
             column_rows: Vec::with_capacity(MAX_CORRECTIONS),
             column_x: Vec::new(),
             column_u: Vec::new(),
@@ -271,32 +274,52 @@ impl AlmSolver {
         }
     }
 
-    /// The active pattern at c'w = `cw` for the current multipliers.
+    /// The active pattern at c'w = `cw` for the current multipliers and, in the same pass, the
+    /// rows whose Hessian term (pattern and penalty) differs from the factorised one
+    /// (`changed`; `changes_fit` false once there are more than [`MAX_CORRECTIONS`]).
     fn pattern(&mut self) {
-        for (((a, &c), &q), (&lo, &hi)) in self
-            .active
-            .iter_mut()
-            .zip(&self.cw)
-            .zip(&self.lambda_mu)
-            .zip(self.lo.iter().zip(&self.hi))
-        {
-            *a = side(c + q, lo, hi);
-        }
+        self.update_rows(None);
     }
 
-    /// c'w ← c'w + τ·(c'w_newton − c'w) and the active pattern there, in one pass.
+    /// c'w ← c'w + τ·(c'w_newton − c'w), then [`Self::pattern`] there, in one pass.
     fn advance_rows(&mut self, tau: f64) {
-        for ((((c, &cn), a), &q), (&lo, &hi)) in self
+        self.update_rows(Some(tau));
+    }
+
+    fn update_rows(&mut self, tau: Option<f64>) {
+        self.changed.clear();
+        let mut fit = true;
+        let changed = &mut self.changed;
+        for (j, (((c, &cn), (a, &q)), ((&lo, &hi), ((&mu, &af), &muf)))) in self
             .cw
             .iter_mut()
             .zip(&self.cw_newton)
-            .zip(self.active.iter_mut())
-            .zip(&self.lambda_mu)
-            .zip(self.lo.iter().zip(&self.hi))
+            .zip(self.active.iter_mut().zip(&self.lambda_mu))
+            .zip(
+                self.lo.iter().zip(&self.hi).zip(
+                    self.mu
+                        .iter()
+                        .zip(&self.active_factored)
+                        .zip(&self.mu_factored),
+                ),
+            )
+            .enumerate()
         {
-            *c += (cn - *c) * tau;
+            if let Some(tau) = tau {
+                *c += (cn - *c) * tau;
+            }
             *a = side(*c + q, lo, hi);
+            let now = if *a != 0 { mu } else { 0.0 };
+            let then = if af != 0 { muf } else { 0.0 };
+            if now != then {
+                if changed.len() == MAX_CORRECTIONS {
+                    fit = false;
+                } else {
+                    changed.push((j, now - then));
+                }
+            }
         }
+        self.changes_fit = fit;
     }
 
     /// Linear terms (λ_i − μ_i·bound_i)·c_i of the active rows into (lin_x, lin_u).
@@ -442,29 +465,6 @@ impl AlmSolver {
         Some(tau)
     }
 
-    /// The rows whose Hessian term in the current model (pattern and penalties) differs from the
-    /// factorised one; false if there are more than [`MAX_CORRECTIONS`].
-    fn find_changed(&mut self) -> bool {
-        self.changed.clear();
-        for (j, ((&mu, &a), (&af, &muf))) in self
-            .mu
-            .iter()
-            .zip(&self.active)
-            .zip(self.active_factored.iter().zip(&self.mu_factored))
-            .enumerate()
-        {
-            let now = if a != 0 { mu } else { 0.0 };
-            let then = if af != 0 { muf } else { 0.0 };
-            if now != then {
-                if self.changed.len() == MAX_CORRECTIONS {
-                    return false;
-                }
-                self.changed.push((j, now - then));
-            }
-        }
-        true
-    }
-
     /// Factorises the Hessian of the current model; drops the correction columns.
     fn refactor(&mut self, qp: &StageQp) -> bool {
         self.layout
@@ -476,6 +476,7 @@ impl AlmSolver {
         self.mu_factored.copy_from_slice(&self.mu);
         self.column_rows.clear();
         self.changed.clear();
+        self.changes_fit = true;
         true
     }
 
@@ -637,8 +638,7 @@ impl QpSolver for AlmSolver {
                 // Corrected steps carry the rounding of the small system; when they do not
                 // finish the subproblem within a few steps, a fresh factorisation does.
                 let stale = corrected_steps >= st.max_corrected_steps;
-                if first || !self.find_changed() || ((stale || polish) && !self.changed.is_empty())
-                {
+                if first || !self.changes_fit || ((stale || polish) && !self.changed.is_empty()) {
                     if let Some(b) = budget {
                         if !first && elapsed(clock) + self.factor_time.estimate() > b {
                             self.store_duals(sol);
