@@ -78,7 +78,8 @@ pub struct Args {
     /// controller brakes (default: the controller's).
     #[arg(long)]
     pub cycles_before_braking: Option<usize>,
-    /// Also write one CSV row per cycle (time, iterations, factorisations, status, source).
+    /// Also write one CSV row per cycle (time, iterations, factorisations, status, source,
+    /// primal residual).
     #[arg(long)]
     pub series: Option<std::path::PathBuf>,
 }
@@ -282,7 +283,7 @@ fn run_with<M: controller::OutputModel>(
             let mut w = std::io::BufWriter::new(file);
             writeln!(
                 w,
-                "cycle,cycle_time_ms,solve_time_ms,iterations,factorisations,status,source"
+                "cycle,cycle_time_ms,solve_time_ms,iterations,factorisations,status,source,primal_residual"
             )?;
             Some(w)
         }
@@ -328,13 +329,14 @@ fn run_with<M: controller::OutputModel>(
         if let Some(w) = &mut series {
             writeln!(
                 w,
-                "{cycle},{:.4},{:.4},{},{},{:?},{:?}",
+                "{cycle},{:.4},{:.4},{},{},{:?},{:?},{:e}",
                 out.cycle_time.as_secs_f64() * 1e3,
                 out.report.solve_time.as_secs_f64() * 1e3,
                 out.report.iterations,
                 out.report.factorisations,
                 out.report.status,
-                out.source
+                out.source,
+                out.report.primal_residual
             )?;
         }
         for (j, e) in err2.iter_mut().enumerate() {
