@@ -136,25 +136,20 @@ impl RowLayout {
         }
     }
 
-    /// Adds `scale`·c_r of row `r` to the linear terms (lin_x, lin_u).
-    pub fn add_row_to(
-        &self,
-        qp: &StageQp,
-        r: usize,
-        scale: f64,
-        lin_x: &mut [StateVector],
-        lin_u: &mut [InputVector],
-    ) {
+    /// Row `r` as linear terms: its stage k and c_r's parts on x_k and on u_k.
+    pub fn row_terms(&self, qp: &StageQp, r: usize) -> (usize, StateVector, InputVector) {
         let row = self.decode(r);
+        let (mut x, mut u) = (StateVector::zeros(), InputVector::zeros());
         match row.kind {
-            RowKind::Input => lin_u[row.stage][row.index] += scale,
-            RowKind::State => lin_x[row.stage][row.index] += scale,
+            RowKind::Input => u[row.index] = 1.0,
+            RowKind::State => x[row.index] = 1.0,
             RowKind::Brake => {
                 let b = &qp.state[row.stage].brake[row.index];
-                lin_x[row.stage][b.axis] += scale * b.coef_q;
-                lin_x[row.stage][IV + b.axis] += scale * b.coef_v;
+                x[b.axis] += b.coef_q;
+                x[IV + b.axis] += b.coef_v;
             }
         }
+        (row.stage, x, u)
     }
 
     /// The multipliers of `sol` in row order (non-finite entries as 0).

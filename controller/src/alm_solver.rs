@@ -507,21 +507,12 @@ impl AlmSolver {
                 self.drop_unused_columns();
             }
             let slot = self.column_rows.len();
-            let stage = self.layout.decode(j).stage;
-            // lin_x / lin_u are scratch here (zero outside the row's entries).
-            for v in self.lin_x.iter_mut() {
-                *v = StateVector::zeros();
-            }
-            for v in self.lin_u.iter_mut() {
-                *v = InputVector::zeros();
-            }
-            self.layout
-                .add_row_to(qp, j, 1.0, &mut self.lin_x, &mut self.lin_u);
+            let (stage, lx, lu) = self.layout.row_terms(qp, j);
             self.riccati.solve_homogeneous(
                 qp,
-                &self.lin_x,
-                &self.lin_u,
                 stage,
+                &lx,
+                &lu,
                 &mut self.column_x[slot],
                 &mut self.column_u[slot],
             );

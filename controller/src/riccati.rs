@@ -431,23 +431,24 @@ impl Riccati {
 }
 
 impl Riccati {
-    /// Solves the homogeneous part of the factorised problem: x_0 = 0, no affine dynamics term
-    /// and none of the QP's own linear terms, only `lin_x` (k = 0..N) and `lin_u` (k = 0..N−1),
-    /// which must vanish above stage `top`. Writes the minimiser −G·lin, with G the
-    /// dynamics-constrained inverse of the factorised Hessian (a low-rank correction's column).
+    /// Solves the homogeneous part of the factorised problem for one constraint row: x_0 = 0,
+    /// no affine dynamics term and none of the QP's own linear terms, only `lin_x` on x_`stage`
+    /// and `lin_u` on u_`stage` (zero for `stage` = N). Writes the minimiser −G·c, with G the
+    /// dynamics-constrained inverse of the factorised Hessian (a low-rank correction's column);
+    /// the backward pass starts at `stage`, since nothing above it carries a linear term.
     pub fn solve_homogeneous(
         &mut self,
         qp: &StageQp,
-        lin_x: &[StateVector],
-        lin_u: &[InputVector],
-        top: usize,
+        stage: usize,
+        lin_x: &StateVector,
+        lin_u: &InputVector,
         x: &mut [StateVector],
         u: &mut [InputVector],
     ) {
         let n = qp.stages();
-        let top = top.min(n);
+        let top = stage.min(n);
         let mut p = if top == n {
-            lin_x[n]
+            *lin_x
         } else {
             StateVector::zeros()
         };
@@ -457,12 +458,18 @@ impl Riccati {
                 continue;
             }
             let dynamics = &qp.dynamics[k];
-            let hu = lin_u[k] + dynamics.bt_mul(&p);
+            let mut hu = dynamics.bt_mul(&p);
+            if k == top {
+                hu += lin_u;
+            }
             let mut d = hu;
             self.chol[k].solve(&mut d);
             self.feedforward[k] = -d;
             if k > 0 {
-                let hx = lin_x[k] + dynamics.at_mul(&p);
+                let mut hx = dynamics.at_mul(&p);
+                if k == top {
+                    hx += lin_x;
+                }
                 p = hx + self.gain[k].tr_mul(&hu);
             }
         }
