@@ -64,7 +64,7 @@ enum Analyze {
 #[derive(Subcommand)]
 enum Bench {
     /// MPMCA cycle time: structured solver and Clarabel on the same QPs.
-    Mpc(cli::bench_mpc::Args),
+    Mpc(Box<cli::bench_mpc::Args>),
     /// Plant emulator: real-time factor and µs per physics step.
     Plant(cli::bench_plant::Args),
     /// RSI and reference-channel encode/decode time.
@@ -84,7 +84,7 @@ fn main() -> std::process::ExitCode {
         Command::Analyze(Analyze::Om(a)) => cli::analyze_om::run(a),
         Command::Analyze(Analyze::Cms(a)) => cli::analyze_cms::run(a),
         Command::Identify(a) => cli::identify::run(a),
-        Command::Bench(Bench::Mpc(a)) => cli::bench_mpc::run(a),
+        Command::Bench(Bench::Mpc(a)) => cli::bench_mpc::run(*a),
         Command::Bench(Bench::Plant(a)) => cli::bench_plant::run(a),
         Command::Bench(Bench::Rsi(a)) => cli::bench_rsi::run(a),
         Command::Bench(Bench::Vehicle(a)) => cli::bench_vehicle::run(a),
