@@ -206,6 +206,8 @@ struct Summary {
     clarabel_iterations_p50: Option<usize>,
     clarabel_over_structured_median_ratio: Option<f64>,
     structured_vs_clarabel_input_relative_error_max: Option<f64>,
+    /// Of `clarabel_qps`, those the real-time solver converged on (the only ones compared).
+    clarabel_qps_compared: usize,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -306,6 +308,8 @@ fn run_with<M: controller::OutputModel>(
     let mut clarabel_iterations = Vec::new();
     let mut clarabel_statuses = BTreeMap::new();
     let mut rel_err_max: f64 = 0.0;
+    // QPs compared (only those the real-time solver converged on).
+    let mut compared = 0;
     let mut clarabel = ClarabelSolver::default();
     let mut source = ReferenceSource::new(&args.reference, args.amplitude, n, dt)?;
     for cycle in 0..args.cycles {
@@ -366,6 +370,7 @@ fn run_with<M: controller::OutputModel>(
                 s += sol.u[k].norm_squared();
             }
             rel_err_max = rel_err_max.max((d / s.max(1e-300)).sqrt());
+            compared += 1;
         }
     }
     if let Some(mut w) = series {
@@ -420,7 +425,8 @@ fn run_with<M: controller::OutputModel>(
             .as_ref()
             .map(|c| c.p50_ms / solve_median),
         clarabel_time,
-        structured_vs_clarabel_input_relative_error_max: (clarabel_qps > 0).then_some(rel_err_max),
+        structured_vs_clarabel_input_relative_error_max: (compared > 0).then_some(rel_err_max),
+        clarabel_qps_compared: compared,
     };
     if args.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
@@ -471,10 +477,16 @@ fn run_with<M: controller::OutputModel>(
                     .clarabel_over_structured_median_ratio
                     .unwrap_or(f64::NAN)
             );
-            println!(
-                "  max relative input difference (real-time tolerance vs Clarabel): {:.2e}",
-                rel_err_max
-            );
+            match summary.structured_vs_clarabel_input_relative_error_max {
+                Some(e) => println!(
+                    "  max relative input difference (real-time tolerance vs Clarabel): {e:.2e} \
+                     on the {compared} QPs the real-time solver converged on"
+                ),
+                None => println!(
+                    "  max relative input difference: none compared (the real-time solver \
+                     converged on none of these QPs)"
+                ),
+            }
         }
     }
     Ok(())
