@@ -154,7 +154,9 @@ pub struct AlmSolver {
     factor_time: RecentWallTime,
     /// Wall time of a Newton step without its factorisation and correction columns (Riccati
     /// solve, low-rank correction, line search), and of one correction column: a step whose
-    /// estimate (base + new columns · column) would end past the budget is not started.
+    /// estimate (base + new columns · column) would end past the budget is not started. Within
+    /// a solve the longest of each measured in it is the estimate; these windows stand in
+    /// before the first measurement.
     step_time: RecentWallTime,
     column_time: RecentWallTime,
 }
@@ -616,6 +618,10 @@ impl QpSolver for AlmSolver {
         // Set when a converged point failed the stationarity check while low-rank corrections
         // were in use: the next step starts from a fresh factorisation.
         let mut polish = false;
+        // The longest Newton step (without its columns) and correction column measured in
+        // this solve.
+        let mut step_this_solve: Option<Duration> = None;
+        let mut column_this_solve: Option<Duration> = None;
         loop {
             // Inner loop: minimise φ for the current multipliers and penalties.
             let mut inner_done = false;
@@ -654,13 +660,20 @@ impl QpSolver for AlmSolver {
                     .filter(|(j, _)| !self.column_rows.contains(j))
                     .count();
                 if let Some(b) = budget {
-                    let step = self.step_time.estimate()
-                        + self.column_time.estimate() * new_columns as u32;
+                    // What this solve measured is current; the recent window only stands in
+                    // before that.
+                    let step_estimate = step_this_solve.unwrap_or(self.step_time.estimate());
+                    let column_estimate = column_this_solve.unwrap_or(self.column_time.estimate());
+                    let step = step_estimate + column_estimate * new_columns as u32;
                     if elapsed(clock) + step > b {
-                        // Refused work is never measured: relax so a stale estimate cannot
-                        // forbid every later step.
-                        self.step_time.relax();
-                        self.column_time.relax();
+                        // Refused work is never measured: a window estimate may be stale and
+                        // is relaxed, so it cannot forbid the work for good.
+                        if step_this_solve.is_none() {
+                            self.step_time.relax();
+                        }
+                        if new_columns > 0 && column_this_solve.is_none() {
+                            self.column_time.relax();
+                        }
                         self.store_duals(sol);
                         return finish(report, SolveStatus::OutOfTime);
                     }
@@ -669,8 +682,10 @@ impl QpSolver for AlmSolver {
                 self.ensure_columns(qp);
                 let step_start = clock.now();
                 if new_columns > 0 {
-                    self.column_time
-                        .observe(step_start.saturating_sub(columns_start) / new_columns as u32);
+                    let per_column = step_start.saturating_sub(columns_start) / new_columns as u32;
+                    self.column_time.observe(per_column);
+                    column_this_solve =
+                        Some(column_this_solve.map_or(per_column, |m| m.max(per_column)));
                 }
                 self.set_linear_terms(qp);
                 self.riccati
@@ -719,8 +734,10 @@ impl QpSolver for AlmSolver {
                 if !sol.is_finite() {
                     return finish(report, SolveStatus::NonFinite);
                 }
-                self.step_time
-                    .observe(clock.now().saturating_sub(step_start));
+                let step_duration = clock.now().saturating_sub(step_start);
+                self.step_time.observe(step_duration);
+                step_this_solve =
+                    Some(step_this_solve.map_or(step_duration, |m| m.max(step_duration)));
             }
             // Multiplier update and the primal residual.
             outer += 1;

@@ -64,7 +64,8 @@ fn one_preempted_solve_does_not_forbid_newton_steps_for_good() {
     // the relaxation of the step estimate lets steps run again: 20 ms·(3/4)^k falls below the
     // budget after k = 5 refusals. The factorisation estimate needs no relaxation: the first
     // factorisation of every solve is measured, and the slow samples leave its window after
-    // WINDOW − 1 fresh ones (the cold solve left 16 of them there).
+    // WINDOW − 1 fresh ones (the cold solve left 16 of them there). Once a step has run in a
+    // solve, that solve's own measurement is its step estimate.
     let budget = Some(Duration::from_millis(5));
     let reports: Vec<_> = (0..30)
         .map(|_| {
