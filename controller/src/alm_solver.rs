@@ -355,36 +355,12 @@ impl AlmSolver {
     }
 
     /// Collects the rows that can contribute to φ' for τ ∈ [0, τ_max] (those outside their box
-    /// at either end: each row's value is linear in τ and the box convex) as (v₀, s, lo, hi, μ).
-    fn collect_line_rows(&mut self, tau_max: f64) {
+    /// at either end: each row's value is linear in τ and the box convex) as (v₀, s, lo, hi, μ),
+    /// and in the same pass returns `g` − Σ_active μ s (s + e₀). With `g` = −d'H_f d that is f's
+    /// directional derivative along the step from the model's optimality: m'(1) = 0 with
+    /// m'' = d'Hd + Σ_active μ s², so f'(0) = −m'' − Σ_active μ s e₀.
+    fn collect_line_rows(&mut self, tau_max: f64, mut g: f64) -> f64 {
         self.line_rows.clear();
-        for ((((&c, &cn), &q), &mu), (&lo, &hi)) in self
-            .cw
-            .iter()
-            .zip(&self.cw_newton)
-            .zip(&self.lambda_mu)
-            .zip(&self.mu)
-            .zip(self.lo.iter().zip(&self.hi))
-        {
-            let s = cn - c;
-            let v0 = c + q;
-            let v1 = v0 + tau_max * s;
-            // Non-short-circuit: one branch per row, not four (NaN counts as outside).
-            let inside = (v0 >= lo) & (v0 <= hi) & (v1 >= lo) & (v1 <= hi);
-            if !inside {
-                self.line_rows.push([v0, s, lo, hi, mu]);
-            }
-        }
-    }
-
-    /// [`Self::collect_line_rows`] for τ_max = [`LINE_SEARCH_START_MAX`], and in the same pass
-    /// over the rows f's directional derivative along the step from the model's optimality:
-    /// m'(1) = 0 with m'' = d'Hd + Σ_active μ s², so f'(0) = −m'' − Σ_active μ s e₀ (`curv` is
-    /// d'H_f d).
-    fn collect_line_rows_and_slope(&mut self, curv: f64) -> f64 {
-        self.line_rows.clear();
-        let tau_max = LINE_SEARCH_START_MAX;
-        let mut g0 = -curv;
         for (((((&c, &cn), &q), &mu), &a), (&lo, &hi)) in self
             .cw
             .iter()
@@ -398,15 +374,16 @@ impl AlmSolver {
             let v0 = c + q;
             if a != 0 {
                 let e = v0 - v0.clamp(lo, hi);
-                g0 -= mu * s * (s + e);
+                g -= mu * s * (s + e);
             }
             let v1 = v0 + tau_max * s;
+            // Non-short-circuit: one branch per row, not four (NaN counts as outside).
             let inside = (v0 >= lo) & (v0 <= hi) & (v1 >= lo) & (v1 <= hi);
             if !inside {
                 self.line_rows.push([v0, s, lo, hi, mu]);
             }
         }
-        g0
+        g
     }
 
     /// φ'(τ) along the step from the current iterate to the Newton point, and its slope, where
@@ -427,7 +404,8 @@ impl AlmSolver {
 
     /// The exact minimiser τ* > 0 of the piecewise quadratic φ along the step: the root of the
     /// nondecreasing piecewise linear φ'. Returns None when the step is no descent direction.
-    /// The rows must have been collected for τ_max = [`LINE_SEARCH_START_MAX`].
+    /// The rows must have been collected for τ_max = [`LINE_SEARCH_START_MAX`] (the pass that
+    /// gave `g0`).
     fn line_search(&mut self, g0: f64, curv: f64) -> Option<f64> {
         let mut tau_max = LINE_SEARCH_START_MAX;
         let (g_start, _) = self.derivative(0.0, g0, curv);
@@ -440,7 +418,8 @@ impl AlmSolver {
         for _ in 0..100 {
             if tau > tau_max {
                 tau_max = 2.0 * tau;
-                self.collect_line_rows(tau_max);
+                // A wider bracket: only the rows are wanted (the slope is known).
+                self.collect_line_rows(tau_max, 0.0);
             }
             let (g, slope) = self.derivative(tau, g0, curv);
             if g.abs() <= tol {
@@ -711,7 +690,7 @@ impl QpSolver for AlmSolver {
                     1.0
                 } else {
                     let curv = self.curvature(qp, sol);
-                    let g0 = self.collect_line_rows_and_slope(curv);
+                    let g0 = self.collect_line_rows(LINE_SEARCH_START_MAX, -curv);
                     match self.line_search(g0, curv) {
                         Some(t) => t,
                         None => {
