@@ -663,8 +663,8 @@ impl QpSolver for AlmSolver {
                 if new_columns > 0 {
                     let per_column = step_start.saturating_sub(columns_start) / new_columns as u32;
                     self.column_time.observe(per_column);
-                    column_this_solve =
-                        Some(column_this_solve.map_or(per_column, |m| m.max(per_column)));
+                    // `None` orders below every `Some`: the running maximum.
+                    column_this_solve = column_this_solve.max(Some(per_column));
                 }
                 self.set_linear_terms(qp);
                 self.riccati
@@ -715,8 +715,7 @@ impl QpSolver for AlmSolver {
                 }
                 let step_duration = clock.now().saturating_sub(step_start);
                 self.step_time.observe(step_duration);
-                step_this_solve =
-                    Some(step_this_solve.map_or(step_duration, |m| m.max(step_duration)));
+                step_this_solve = step_this_solve.max(Some(step_duration));
             }
             // Multiplier update and the primal residual.
             outer += 1;
