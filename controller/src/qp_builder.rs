@@ -215,31 +215,9 @@ impl QpBuilder {
                 e[j] = sw * err[j];
             }
             let c = &mut qp.cost[k];
-            // Column-major storage: `data.0[column][row]`.
-            let qd = &mut c.q.data.0;
-            for col in 0..NX {
-                let mut out = [0.0; NX];
-                for zj in &z {
-                    axpy(&mut out, zj[col], zj);
-                }
-                qd[col] = out;
-            }
-            let sd = &mut c.s.data.0;
-            for i in 0..NU {
-                let mut out = [0.0; NX];
-                for j in 0..NY {
-                    axpy(&mut out, v[j][i], &z[j]);
-                }
-                sd[i] = out;
-            }
-            let rd = &mut c.r.data.0;
-            for i in 0..NU {
-                let mut out = [0.0; NU];
-                for vj in &v {
-                    axpy(&mut out, vj[i], vj);
-                }
-                rd[i] = out;
-            }
+            row_products(&z, &z, &mut c.q.data.0);
+            row_products(&z, &v, &mut c.s.data.0);
+            row_products(&v, &v, &mut c.r.data.0);
             let (mut qv, mut rv) = ([0.0; NX], [0.0; NU]);
             for j in 0..NY {
                 axpy(&mut qv, e[j], &z[j]);
@@ -278,6 +256,23 @@ impl QpBuilder {
     /// 0, s_1, …, s_4.
     pub fn brake_rows(&self) -> [BrakeRow; NB] {
         self.brake
+    }
+}
+
+/// A'B for A (NY×L) and B (NY×C) given by their rows, into column-major storage
+/// (`out[column][row]`): column i is Σ_j B[j][i]·A[j], j ascending, as fixed-length axpys.
+#[inline(always)]
+fn row_products<const L: usize, const C: usize>(
+    a: &[[f64; L]; NY],
+    b: &[[f64; C]; NY],
+    out: &mut [[f64; L]; C],
+) {
+    for (i, col) in out.iter_mut().enumerate() {
+        let mut sum = [0.0; L];
+        for (aj, bj) in a.iter().zip(b) {
+            axpy(&mut sum, bj[i], aj);
+        }
+        *col = sum;
     }
 }
 
