@@ -121,31 +121,27 @@ enum ReferenceSource {
 }
 
 impl ReferenceSource {
-    /// The synthetic reference, or the vehicle of scenario `name` (checked against the horizon
-    /// `n` and cycle time `dt`).
-    fn new(name: &str, amplitude: f64, n: usize, dt: f64) -> anyhow::Result<Self> {
+    /// The synthetic reference, or the vehicle of scenario `name`.
+    fn new(name: &str, amplitude: f64) -> anyhow::Result<Self> {
         if name == "synthetic" {
             return Ok(Self::Synthetic { amplitude });
         }
         let context = |e: &dyn std::fmt::Display| anyhow::anyhow!("--reference {name}: {e}");
         let scenario = resolve(name).map_err(|e| context(&e))?;
-        // One probe cycle for the prediction's shape; the bench then starts from cycle 0.
-        let mut probe = Vehicle::from_scenario(&scenario).map_err(|e| context(&e))?;
-        let frame = probe.next_cycle();
-        if (frame.prediction_dt - dt).abs() > 1e-12 || frame.prediction.len() < n {
-            anyhow::bail!(
-                "--reference {name}: the scenario predicts {} rows {} s apart; the bench needs \
-                 {n} rows {dt} s apart (the controller's horizon and cycle)",
-                frame.prediction.len(),
-                frame.prediction_dt
-            );
-        }
         let vehicle = Vehicle::from_scenario(&scenario).map_err(|e| context(&e))?;
         Ok(Self::Vehicle(Box::new(vehicle)))
     }
 
-    /// The reference prediction of cycle `cycle` (sample 0: the reference now).
-    fn fill(&mut self, cycle: usize, dt: f64, prediction: &mut [OutputVector]) {
+    /// The reference prediction of cycle `cycle` (sample 0: the reference now), `prediction`
+    /// holding the controller's horizon at its cycle time `dt`; a scenario whose prediction
+    /// has another spacing or too few rows is an error (`name` is the scenario's).
+    fn fill(
+        &mut self,
+        name: &str,
+        cycle: usize,
+        dt: f64,
+        prediction: &mut [OutputVector],
+    ) -> anyhow::Result<()> {
         match self {
             Self::Synthetic { amplitude } => {
                 let t = cycle as f64 * dt;
@@ -155,12 +151,22 @@ impl ReferenceSource {
             }
             Self::Vehicle(v) => {
                 let frame = v.next_cycle();
+                let n = prediction.len();
+                if (frame.prediction_dt - dt).abs() > 1e-12 || frame.prediction.len() < n {
+                    anyhow::bail!(
+                        "--reference {name}: the scenario predicts {} rows {} s apart; the \
+                         bench needs {n} rows {dt} s apart (the controller's horizon and cycle)",
+                        frame.prediction.len(),
+                        frame.prediction_dt
+                    );
+                }
                 for (p, row) in prediction.iter_mut().zip(&frame.prediction) {
                     *p = OutputVector::from(*row);
                 }
                 prediction[0] = OutputVector::from(frame.reference);
             }
         }
+        Ok(())
     }
 }
 
@@ -311,9 +317,9 @@ fn run_with<M: controller::OutputModel>(
     // QPs compared (only those the real-time solver converged on).
     let mut compared = 0;
     let mut clarabel = ClarabelSolver::default();
-    let mut source = ReferenceSource::new(&args.reference, args.amplitude, n, dt)?;
+    let mut source = ReferenceSource::new(&args.reference, args.amplitude)?;
     for cycle in 0..args.cycles {
-        source.fill(cycle, dt, &mut prediction);
+        source.fill(&args.reference, cycle, dt, &mut prediction)?;
         let input = CycleInput {
             position: q,
             velocity: v,
