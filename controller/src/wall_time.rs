@@ -4,9 +4,9 @@
 //! Timing noise on a shared machine is one-sided (preemption only lengthens a piece of work), and
 //! a single preempted sample must not steer the following cycles. An estimate is therefore the
 //! second-largest of the last [`WINDOW`] samples: an isolated spike is ignored, a slower machine
-//! is followed within a few samples. An estimate that makes the caller refuse work is never
-//! observed again, so [`RecentWallTime::relax`] shrinks it on each refusal; without it, one
-//! long sample could forbid the work for good.
+//! is followed within a few samples. Work an estimate refuses is never measured, so a caller
+//! that refused work without a current measurement of it calls [`RecentWallTime::relax`];
+//! without that, one long sample could forbid the work for good.
 
 use std::time::Duration;
 
@@ -58,7 +58,7 @@ impl RecentWallTime {
         }
     }
 
-    /// Shrinks every sample (and the initial value) to 3/4 after the estimate refused work.
+    /// Shrinks every sample (and the initial value) to 3/4 (after the estimate refused work).
     pub fn relax(&mut self) {
         for s in self.samples[..self.len].iter_mut() {
             *s = s.mul_f64(0.75);
