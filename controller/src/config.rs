@@ -40,10 +40,7 @@ impl Default for MpcConfig {
             cycle_time: 0.012,
             grid: GridConfig::Uniform,
             weights: Weights::default(),
-            neutral: [
-                4.45, -1.15, -1.44, 1.42, 1.51, 0.30, -1.51, 1.55, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-                0.0, 0.0,
-            ],
+            neutral: neutral_state(),
             limits: AxisLimits::default(),
             braking: BrakingSettings::default(),
             terminal_constraint: TerminalConstraint::Free,
@@ -115,15 +112,33 @@ pub struct AxisLimits {
 }
 
 impl Default for AxisLimits {
+    /// The limits of the kinematic fixture (`fixtures/cms.urdf` + `fixtures/cms_limits.toml`,
+    /// through [`models::cms::Cms::default_fixture`]): the plant, the CWA and the MPMCA share
+    /// one source.
     fn default() -> Self {
-        let inf = f64::INFINITY;
+        Self::from(models::cms::Cms::default_fixture().limits())
+    }
+}
+
+impl From<&models::cms::AxisLimits> for AxisLimits {
+    fn from(l: &models::cms::AxisLimits) -> Self {
         Self {
-            position_min: [0.2, -inf, -2.1447, -0.7540, -3.0159, -0.8727, -3.0159, 1.0],
-            position_max: [9.3, inf, -0.8727, 1.5415, 3.0159, 0.8727, 3.0159, 2.1],
-            velocity_max: [1.47, 1.1802, 0.9749, 1.1802, 1.2999, 1.2999, 2.0525, 0.245],
-            acceleration_max: [1.078, 1.6762, 1.1973, 2.1893, 0.5644, 1.6249, 1.3170, 0.98],
+            position_min: l.position_min,
+            position_max: l.position_max,
+            velocity_max: l.velocity_max,
+            acceleration_max: l.acceleration_max,
         }
     }
+}
+
+/// x̂ of Table 1 as a state [q, q̇]: the neutral pose of `models::cms` ([`NEUTRAL_POSE`],
+/// the one owner of it) at rest.
+///
+/// [`NEUTRAL_POSE`]: models::cms::NEUTRAL_POSE
+pub fn neutral_state() -> [f64; 2 * N_AXES] {
+    let mut x = [0.0; 2 * N_AXES];
+    x[..N_AXES].copy_from_slice(&models::cms::NEUTRAL_POSE);
+    x
 }
 
 /// The braking ("stoppability") constraint q̇² ≤ 2·a_b·(distance to the limit), a_b =
@@ -204,19 +219,27 @@ pub struct OscillationModelParameters {
 }
 
 impl Default for OscillationModelParameters {
+    /// Table 2 as `models::oscillation` defines it (its one owner).
     fn default() -> Self {
-        let axis = |zb, wb, z, w| OmAxis {
-            zero_damping: zb,
-            zero_frequency: wb,
-            pole_damping: z,
-            pole_frequency: w,
-        };
+        Self::from(&models::oscillation::OscillationModel::default())
+    }
+}
+
+impl From<&models::oscillation::OscillationAxis> for OmAxis {
+    fn from(a: &models::oscillation::OscillationAxis) -> Self {
         Self {
-            axes: [
-                axis(0.04, 36.4, 0.13, 24.2),
-                axis(0.46, 58.6, 0.06, 21.1),
-                axis(0.41, 46.5, 0.10, 27.0),
-            ],
+            zero_damping: a.zeros.zeta,
+            zero_frequency: a.zeros.omega,
+            pole_damping: a.poles.zeta,
+            pole_frequency: a.poles.omega,
+        }
+    }
+}
+
+impl From<&models::oscillation::OscillationModel> for OscillationModelParameters {
+    fn from(m: &models::oscillation::OscillationModel) -> Self {
+        Self {
+            axes: m.axes().map(OmAxis::from),
         }
     }
 }

@@ -1,7 +1,11 @@
 //! The cost-function output error term over a whole session, eq. (27).
 
-/// Diagonal of W_y (Table 1): diag([1, 1, 0.5, 10, 10, 10])², on [fx, fy, fz, ωx, ωy, ωz].
-pub const WY_DIAGONAL: [f64; 6] = [1.0, 1.0, 0.25, 100.0, 100.0, 100.0];
+/// Diagonal of W_y (Table 1) on [fx, fy, fz, ωx, ωy, ωz]: the squares of the MPMCA's default
+/// output weights ([`controller::config::Weights`], their one owner), diag([1, 1, 0.5, 10, 10,
+/// 10])².
+pub fn wy_diagonal() -> [f64; 6] {
+    controller::config::Weights::default().output.map(|w| w * w)
+}
 
 /// Eq. (27): J_y = Σ_j ‖y^e(j) − ŷ(j)‖_{W_y}, with ‖x‖_W = √(xᵀ W x) and W = diag(`weights`).
 ///
@@ -34,7 +38,7 @@ mod tests {
             [3.0, 4.0, 9.81, 0.0, 0.0, 0.0],
             [0.0, 0.0, 11.81, 0.0, 0.1, 0.0],
         ];
-        let j = cueing_cost(&expected, &reference, &WY_DIAGONAL);
+        let j = cueing_cost(&expected, &reference, &wy_diagonal());
         assert!((j - (5.0 + 2f64.sqrt())).abs() < 1e-12, "{j}");
     }
 }

@@ -7,7 +7,7 @@ mod normalized_error;
 mod percentiles;
 mod rms;
 
-pub use cueing_cost::{cueing_cost, WY_DIAGONAL};
+pub use cueing_cost::{cueing_cost, wy_diagonal};
 pub use hover_score::hover_score;
 pub use normalized_error::normalized_error;
 pub use percentiles::{percentile_of_sorted, percentiles, Percentiles};

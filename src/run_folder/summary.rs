@@ -6,8 +6,8 @@ use serde::Serialize;
 
 use super::cycle_record::CycleRecord;
 use crate::metrics::{
-    cueing_cost, hover_score, normalized_error, percentiles, rms_difference, Percentiles,
-    WY_DIAGONAL,
+    cueing_cost, hover_score, normalized_error, percentiles, rms_difference, wy_diagonal,
+    Percentiles,
 };
 
 /// One value per reference channel (m/s² or rad/s based, per the metric).
@@ -152,10 +152,10 @@ impl Summary {
             cycles: records.len(),
             simulated_time_s: records.len() as f64 * info.cycle_dt,
             wall_time_s: info.wall_time,
-            cueing_cost_j_y: cueing_cost(&expected, &reference, &WY_DIAGONAL),
+            cueing_cost_j_y: cueing_cost(&expected, &reference, &wy_diagonal()),
             normalized_error: normalized_error(&expected, &reference).into(),
             washout_cueing_cost_j_y: (!washout.is_empty())
-                .then(|| cueing_cost(&washout, &washout_ref, &WY_DIAGONAL)),
+                .then(|| cueing_cost(&washout, &washout_ref, &wy_diagonal())),
             washout_normalized_error: (!washout.is_empty())
                 .then(|| normalized_error(&washout, &washout_ref).into()),
             hover_score_d: hover,

@@ -29,7 +29,7 @@ pub struct DummyPlant {
 impl DummyPlant {
     /// A plant at the paper's neutral position x̂ (Table 1) that finishes after `cycles`.
     pub fn new(cycles: u64) -> Self {
-        let start = [4.45, -1.15, -1.44, 1.42, 1.51, 0.30, -1.51, 1.55];
+        let start = models::cms::NEUTRAL_POSE;
         Self {
             start,
             position: start,

@@ -77,16 +77,23 @@ impl Cms {
     }
 
     /// The default fixture (fixtures/cms.urdf + fixtures/cms_limits.toml, embedded at build time).
+    /// Parsed once per process, then cloned: configuration defaults (the MPMCA's limits) read
+    /// it often.
     pub fn default_fixture() -> Cms {
-        // The embedded fixture is checked by the test suite (`default_fixture_loads`); a failure
-        // here is a build defect, not user input.
-        Cms::from_urdf_str(
-            DEFAULT_URDF,
-            "fixtures/cms.urdf",
-            DEFAULT_LIMITS,
-            "fixtures/cms_limits.toml",
-        )
-        .expect("the embedded fixtures/cms.urdf is valid")
+        static FIXTURE: std::sync::OnceLock<Cms> = std::sync::OnceLock::new();
+        FIXTURE
+            .get_or_init(|| {
+                // The embedded fixture is checked by the test suite (`default_fixture_loads`);
+                // a failure here is a build defect, not user input.
+                Cms::from_urdf_str(
+                    DEFAULT_URDF,
+                    "fixtures/cms.urdf",
+                    DEFAULT_LIMITS,
+                    "fixtures/cms_limits.toml",
+                )
+                .expect("the embedded fixtures/cms.urdf is valid")
+            })
+            .clone()
     }
 
     /// Axis limits (position and velocity from the URDF, acceleration from the sidecar).
