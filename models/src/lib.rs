@@ -12,4 +12,3 @@ pub mod edp;
 pub mod identification;
 pub mod oscillation;
 pub mod pilot;
-pub mod washout_filters;

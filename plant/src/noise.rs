@@ -1,11 +1,11 @@
-//! A small, explicitly seeded Gaussian noise source (SplitMix64 + Box–Muller). Implemented here
-//! rather than taken from `rand` so that the sequence for a seed never changes with a dependency
+//! A small, explicitly seeded Gaussian noise source (the project's SplitMix64 + Box–Muller),
+//! rather than `rand` so that the sequence for a seed never changes with a dependency
 //! upgrade: the same seed gives bit-identical IMU noise on every build.
 
 /// Deterministic standard-normal generator.
 #[derive(Debug, Clone)]
 pub(crate) struct GaussianNoise {
-    state: u64,
+    bits: models::identification::SplitMix64,
     spare: Option<f64>,
 }
 
@@ -13,23 +13,14 @@ impl GaussianNoise {
     /// A generator whose sequence depends only on `seed`.
     pub(crate) fn new(seed: u64) -> GaussianNoise {
         GaussianNoise {
-            state: seed,
+            bits: models::identification::SplitMix64::new(seed),
             spare: None,
         }
     }
 
-    fn next_u64(&mut self) -> u64 {
-        // SplitMix64 (Steele, Lea, Flood 2014).
-        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in (0, 1].
+    /// Uniform in (0, 1] (never 0, so its logarithm is finite).
     fn uniform(&mut self) -> f64 {
-        ((self.next_u64() >> 11) as f64 + 1.0) * (1.0 / (1u64 << 53) as f64)
+        ((self.bits.next_u64() >> 11) as f64 + 1.0) * (1.0 / (1u64 << 53) as f64)
     }
 
     /// One standard-normal sample (mean 0, variance 1).

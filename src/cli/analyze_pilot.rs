@@ -42,9 +42,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let heli = HelicopterStepper::new(&model, &HelicopterStepperSettings::default())?;
     let pilot = PilotModel::new(&params, &PilotSettings::default())?;
     let spectrum = closed_loop_spectrum(&pilot, &heli).context("closed-loop eigenvalues")?;
-    let out = args
-        .out
-        .unwrap_or_else(|| PathBuf::from("runs").join(format!("analyze-pilot-{}", utc_stamp())));
+    let out = args.out.unwrap_or_else(|| {
+        PathBuf::from("runs").join(format!(
+            "analyze-pilot-{}",
+            cuebench::run_folder::utc_timestamp(std::time::SystemTime::now())
+        ))
+    });
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let plots = write_plots(&params, &out)?;
     if args.json {
@@ -175,27 +178,4 @@ fn write_plots(params: &PilotParameters, out: &Path) -> anyhow::Result<Vec<PathB
         written.push(path);
     }
     Ok(written)
-}
-
-/// UTC time as `YYYYMMDDTHHMMSSZ` (civil-from-days, H. Hinnant's algorithm).
-fn utc_stamp() -> String {
-    let secs = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_secs()) as i64;
-    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let day = doy - (153 * mp + 2) / 5 + 1;
-    let month = if mp < 10 { mp + 3 } else { mp - 9 };
-    let year = yoe + era * 400 + i64::from(month <= 2);
-    format!(
-        "{year:04}{month:02}{day:02}T{:02}{:02}{:02}Z",
-        rem / 3600,
-        (rem / 60) % 60,
-        rem % 60
-    )
 }

@@ -48,11 +48,6 @@ fn swing(q0: &AxisVector, t: f64) -> AxisCommand {
     c
 }
 
-fn percentile(sorted: &[f64], p: f64) -> f64 {
-    let idx = ((sorted.len() as f64 - 1.0) * p).round() as usize;
-    sorted[idx.min(sorted.len() - 1)]
-}
-
 pub fn run(args: Args) -> anyhow::Result<()> {
     if !(args.seconds.is_finite() && args.seconds > 0.0 && args.seconds <= 3600.0) {
         anyhow::bail!("--seconds must be in (0, 3600], got {}", args.seconds);
@@ -80,16 +75,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
     }
     let wall_s = start.elapsed().as_secs_f64();
-    per_step_us.sort_by(f64::total_cmp);
+    let steps_us =
+        cuebench::metrics::percentiles(&per_step_us).context("the benchmark ran no cycle")?;
     let simulated_s = cycles as f64 * cycle_s;
     let figures = Figures {
         mount: if args.rigid { "stiff" } else { "default" },
         simulated_s,
         wall_s,
         real_time_factor: simulated_s / wall_s,
-        step_us_p50: percentile(&per_step_us, 0.5),
-        step_us_p99: percentile(&per_step_us, 0.99),
-        step_us_max: per_step_us.last().copied().unwrap_or(0.0),
+        step_us_p50: steps_us.p50,
+        step_us_p99: steps_us.p99,
+        step_us_max: steps_us.max,
         physics_step_s: step_s,
         cycles,
     };

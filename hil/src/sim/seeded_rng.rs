@@ -1,30 +1,26 @@
-//! A small seeded generator (SplitMix64) for the virtual network: same seed, same run, with no
-//! dependency.
+//! A small seeded generator for the virtual network: same seed, same run. The bits come from
+//! the project's one SplitMix64 ([`models::identification::SplitMix64`]).
 
-/// SplitMix64 (Steele, Lea, Flood 2014): 64-bit state, passes BigCrush, trivially seedable.
+use models::identification::SplitMix64;
+
+/// SplitMix64 (Steele, Lea, Flood 2014) with the draws the virtual network needs.
 #[derive(Debug, Clone)]
-pub struct SeededRng {
-    state: u64,
-}
+pub struct SeededRng(SplitMix64);
 
 impl SeededRng {
     /// Generator seeded with `seed`.
     pub fn new(seed: u64) -> Self {
-        Self { state: seed }
+        Self(SplitMix64::new(seed))
     }
 
     /// Next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
-        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        self.0.next_u64()
     }
 
     /// Uniform in [0, 1).
     pub fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+        self.0.uniform()
     }
 
     /// Uniform integer in [0, n) (n > 0; returns 0 for n = 0).
