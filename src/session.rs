@@ -35,35 +35,48 @@ pub struct SessionParts {
 }
 
 impl SessionParts {
-    /// Reads and checks every section of `scenario` the session needs.
+    /// The typed sections of `scenario` (already checked when it was loaded, see
+    /// `scenario::consistency`).
     pub fn from_scenario(scenario: &Scenario) -> anyhow::Result<Self> {
-        let plant: PlantConfig = scenario.section("plant")?;
-        let mpc: MpcConfig = scenario.section("controller.mpmca")?;
-        mpc.validate()
-            .map_err(|e| anyhow::anyhow!("{}: [controller.mpmca] {e}", scenario.name))?;
-        let cycle = plant.step_s * plant.cycle_steps as f64;
-        if (cycle - mpc.cycle_time).abs() > 1e-9 {
-            anyhow::bail!(
-                "scenario {}: plant cycle (plant.step_s × plant.cycle_steps = {cycle} s) differs \
-                 from controller.mpmca.cycle_time = {} s",
-                scenario.name,
-                mpc.cycle_time
-            );
-        }
-        if (scenario.prediction.dt - mpc.cycle_time).abs() > 1e-9 {
-            anyhow::bail!(
-                "scenario {}: prediction.dt = {} s differs from controller.mpmca.cycle_time = {} s",
-                scenario.name,
-                scenario.prediction.dt,
-                mpc.cycle_time
-            );
-        }
+        let (mpc, plant) = scenario.controller_and_plant()?;
         Ok(Self {
             cms: Cms::default_fixture(),
             plant,
             mpc,
         })
     }
+}
+
+/// Share of the cycle the MPMCA's whole step may take in real time; the rest is left for I/O
+/// and recording.
+pub const STEP_BUDGET_FRACTION: f64 = 0.8;
+
+impl SessionParts {
+    /// The control cycle, s (`controller.mpmca.cycle_time`, equal to the plant's and the
+    /// prediction's by the loader's check).
+    pub fn cycle_s(&self) -> f64 {
+        self.mpc.cycle_time
+    }
+
+    /// Cycles between a command and the state message that carries its measured effect: the
+    /// transport delay rounded to whole cycles, plus the one cycle the IMU sample waits for the
+    /// next state message (see [`align_measurements`]).
+    pub fn measurement_lag_cycles(&self) -> usize {
+        measurement_lag_cycles(self.plant.transport_delay_s, self.cycle_s())
+    }
+
+    /// The MPMCA step's wall-time budget: [`STEP_BUDGET_FRACTION`] of the cycle in real time,
+    /// none in lockstep (so runs are reproducible).
+    pub fn step_budget(&self, clock: ClockMode) -> Option<Duration> {
+        (clock == ClockMode::Realtime)
+            .then(|| Duration::from_secs_f64(self.cycle_s() * STEP_BUDGET_FRACTION))
+    }
+}
+
+/// [`SessionParts::measurement_lag_cycles`] for a transport delay `delay_s` and a cycle of
+/// `cycle_s` (s): `round(delay/cycle) + 1`.
+pub fn measurement_lag_cycles(delay_s: f64, cycle_s: f64) -> usize {
+    (delay_s / cycle_s).round() as usize + 1
 }
 
 /// What a session produced.
@@ -128,15 +141,13 @@ pub fn build_controller_with_solver(
         Cwa::new(parts.cms.clone(), &scenario.controller.cwa, dt)
             .map_err(|e| anyhow::anyhow!("{}: [controller.cwa] {e}", scenario.name))
     };
-    let realtime = scenario.clock.mode == ClockMode::Realtime;
     let (controller, shadow) = match scenario.controller.kind {
         ControllerKind::Mpmca => {
             let stages = parts.mpc.horizon_steps;
             let solver = solver.unwrap_or_else(|| parts.mpc.solver.build(stages));
             let mpmca = Mpmca::new(parts.mpc.clone(), parts.cms.clone(), solver, start)
                 .map_err(|e| anyhow::anyhow!("{}: [controller.mpmca] {e}", scenario.name))?;
-            // The whole step within 80 % of the cycle; the rest is left for I/O and recording.
-            let budget = realtime.then(|| Duration::from_secs_f64(dt * 0.8));
+            let budget = parts.step_budget(scenario.clock.mode);
             (
                 CueingController::Mpmca {
                     mpmca: Box::new(mpmca),
@@ -217,6 +228,9 @@ pub fn run_session(
     let (vehicle_report, source) =
         vehicle_out.map_err(|_| anyhow::anyhow!("the vehicle node panicked"))?;
     vehicle_report.context("vehicle node")?;
+    if let Some(e) = client.error() {
+        anyhow::bail!("the controller failed: {e}");
+    }
     mpmca_out.context("MPMCA node")?;
     drop(client);
 
@@ -224,7 +238,7 @@ pub fn run_session(
         .map_err(|_| anyhow::anyhow!("records still shared"))?
         .into_inner()
         .map_err(|_| anyhow::anyhow!("records poisoned"))?;
-    let lag = (parts.plant.transport_delay_s / dt).round() as usize + 1;
+    let lag = parts.measurement_lag_cycles();
     align_measurements(&mut records, lag);
     let velocities = source.velocity_log();
     for (k, r) in records.iter_mut().enumerate() {

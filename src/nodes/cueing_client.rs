@@ -53,6 +53,7 @@ pub struct CueingClient {
     cycles: u64,
     deadline_misses: u64,
     sink: RecordSink,
+    error: Option<String>,
 }
 
 /// The wall clock the controller's time budget and solve-time report use.
@@ -95,12 +96,19 @@ impl CueingClient {
             cycles: 0,
             deadline_misses: 0,
             sink,
+            error: None,
         }
     }
 
     /// Cycles answered so far.
     pub fn cycles(&self) -> u64 {
         self.cycles
+    }
+
+    /// The first controller error, in words with its cycle, if one occurred (the cycle was
+    /// not answered, so the plant counts it missing and stops).
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
     }
 }
 
@@ -164,8 +172,14 @@ impl MotionClient for CueingClient {
                         let s = &out.setpoint;
                         (s.position, s.velocity, s.acceleration)
                     }
-                    // A wiring error (prediction length): hold still, answer nothing.
-                    Err(_) => return None,
+                    // A wiring error (prediction length): answer nothing, keep the reason for
+                    // the session's report.
+                    Err(e) => {
+                        let cycle = self.cycles;
+                        self.error
+                            .get_or_insert_with(|| format!("MPMCA at cycle {cycle}: {e}"));
+                        return None;
+                    }
                 }
             }
             CueingController::Cwa(cwa) => {

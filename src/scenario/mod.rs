@@ -2,6 +2,7 @@
 //! (`fixtures/scenarios/default.toml`); registered scenarios and users' files are overlays on
 //! them (deep merge); one registry serves the CLI, the tests and the benchmarks.
 
+mod consistency;
 mod deep_merge;
 #[allow(clippy::module_inception)]
 mod scenario;

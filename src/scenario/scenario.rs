@@ -106,6 +106,7 @@ impl Scenario {
             deserialize_at(&origins, &[], toml::Value::Table(origins.merged.clone()))?;
         scenario.origins = origins;
         scenario.validate()?;
+        scenario.controller_and_plant()?;
         Ok(scenario)
     }
 

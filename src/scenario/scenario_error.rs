@@ -21,6 +21,26 @@ pub enum ScenarioError {
         /// What is wrong.
         message: String,
     },
+    /// Two keys that state the same fact disagree; both are named with the file that set them.
+    #[error(
+        "{file_a}: `{key_a}` = {value_a} and {file_b}: `{key_b}` = {value_b} must agree: {rule}"
+    )]
+    Inconsistent {
+        /// File that set the first key.
+        file_a: String,
+        /// Dotted path of the first key.
+        key_a: String,
+        /// Its value, as text.
+        value_a: String,
+        /// File that set the second key.
+        file_b: String,
+        /// Dotted path of the second key.
+        key_b: String,
+        /// Its value, as text.
+        value_b: String,
+        /// The rule that ties them.
+        rule: String,
+    },
     /// The file could not be read.
     #[error("cannot read scenario file {file}: {source}")]
     Read {

@@ -88,7 +88,7 @@ fn a_users_file_overrides_only_what_it_names() {
     let s = from_overlay_str(
         "duration = 5.0\n[vehicle]\nseed = 42\n[vehicle.synthetic]\nremnant_rms = [0.0, 0.1, 0.2, 0.3]\n\
          [prediction]\nmethod = \"edp\"\n[prediction.edp]\nalpha = 0.5\n[clock]\nmode = \"realtime\"\n\
-         [plant]\ntransport_delay = 0.048\n",
+         [plant]\ntransport_delay_s = 0.05\n",
         USER,
     )
     .unwrap();
@@ -99,8 +99,8 @@ fn a_users_file_overrides_only_what_it_names() {
     assert_eq!(s.prediction.edp.alpha, 0.5);
     assert_eq!(s.clock.mode, ClockMode::Realtime);
     assert_eq!(
-        s.plant.get("transport_delay"),
-        Some(&toml::Value::Float(0.048))
+        s.plant.get("transport_delay_s"),
+        Some(&toml::Value::Float(0.05))
     );
     // Untouched siblings keep the default file's values.
     assert_eq!(s.vehicle.dt, 0.006);
@@ -217,8 +217,9 @@ fn opaque_sections_deserialise_with_named_errors() {
     .unwrap();
     let m: Mpmca = s.section("controller.mpmca").unwrap();
     assert_eq!(m.oscillation_model, Om::Excluded);
-    let s = from_overlay_str("[controller.mpmca]\noscillation_model = 1\n", USER).unwrap();
-    match s.section::<Mpmca>("controller.mpmca") {
+    // A wrong value in `[controller.mpmca]` is found when the scenario is loaded (issue 20),
+    // named with its path and the user's file.
+    match from_overlay_str("[controller.mpmca]\noscillation_model = 1\n", USER) {
         Err(ScenarioError::Key { file, path, .. }) => {
             assert_eq!(
                 (file.as_str(), path.as_str()),
@@ -245,4 +246,89 @@ fn resolve_takes_names_then_files_and_lists_names_otherwise() {
         Err(ScenarioError::UnknownName { known, .. }) => assert!(known.contains("default")),
         other => panic!("expected UnknownName, got {other:?}"),
     }
+}
+
+fn inconsistent(result: Result<Scenario, ScenarioError>) -> (String, String, String, String) {
+    match result {
+        Err(ScenarioError::Inconsistent {
+            file_a,
+            key_a,
+            file_b,
+            key_b,
+            ..
+        }) => (file_a, key_a, file_b, key_b),
+        other => panic!("expected an inconsistency error, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_second_horizon_that_disagrees_fails_at_load_naming_both_keys() {
+    // Issue 20: the vehicle's prediction (`prediction.horizon_steps`) and the MPMCA's grid
+    // (`controller.mpmca.horizon_steps`) are one fact; a user file that sets only one of them
+    // is caught by the loader, not by a session that stops on missing commands.
+    let (fa, ka, fb, kb) = inconsistent(from_overlay_str(
+        "[controller.mpmca]\nhorizon_steps = 300\n",
+        USER,
+    ));
+    assert_eq!(
+        (ka.as_str(), kb.as_str()),
+        ("prediction.horizon_steps", "controller.mpmca.horizon_steps")
+    );
+    assert_eq!((fa.as_str(), fb.as_str()), (DEFAULT_SCENARIO_FILE, USER));
+    let e = from_overlay_str("[prediction]\nhorizon_steps = 300\n", USER).unwrap_err();
+    let text = e.to_string();
+    assert!(text.contains("= 300") && text.contains("= 409"), "{text}");
+    // Both set: accepted.
+    let s = from_overlay_str(
+        "[prediction]\nhorizon_steps = 300\n[controller.mpmca]\nhorizon_steps = 300\n",
+        USER,
+    )
+    .unwrap();
+    assert_eq!(s.prediction.horizon_steps, 300);
+}
+
+#[test]
+fn cycle_times_that_disagree_fail_at_load_naming_both_keys() {
+    let (_, ka, fb, kb) = inconsistent(from_overlay_str(
+        "[controller.mpmca]\ncycle_time = 0.004\n",
+        USER,
+    ));
+    assert_eq!(
+        (ka.as_str(), kb.as_str(), fb.as_str()),
+        ("prediction.dt", "controller.mpmca.cycle_time", USER)
+    );
+    // Prediction and controller at 4 ms, plant still at 12 cycle steps of 1 ms.
+    let (fa, ka, _, kb) = inconsistent(from_overlay_str(
+        "[prediction]\ndt = 0.006\n[controller.mpmca]\ncycle_time = 0.006\n",
+        USER,
+    ));
+    assert_eq!(
+        (ka.as_str(), kb.as_str()),
+        (
+            "plant.step_s × plant.cycle_steps",
+            "controller.mpmca.cycle_time"
+        )
+    );
+    assert_eq!(fa, DEFAULT_SCENARIO_FILE);
+    // All three at 6 ms: accepted.
+    from_overlay_str(
+        "[prediction]\ndt = 0.006\n[controller.mpmca]\ncycle_time = 0.006\n[plant]\ncycle_steps = 6\n",
+        USER,
+    )
+    .unwrap();
+}
+
+#[test]
+fn a_bad_controller_value_fails_at_load_in_the_users_file() {
+    // Before issue 20 `horizon_steps = 100000` was found only when the session built its
+    // solver; now the loader checks `[controller.mpmca]`'s ranges and names the user's file.
+    let (file, path, message) = key_error(from_overlay_str(
+        "[prediction]\nhorizon_steps = 200000\n[controller.mpmca]\nhorizon_steps = 200000\n",
+        USER,
+    ));
+    assert_eq!(
+        (file.as_str(), path.as_str()),
+        (USER, "controller.mpmca.horizon_steps")
+    );
+    assert!(message.contains("2..=100000"), "{message}");
 }

@@ -1,0 +1,81 @@
+//! Facts that two sections of a scenario state twice, checked when the scenario is loaded, so a
+//! mismatch is an error naming both keys before any session starts:
+//! - the horizon: `prediction.horizon_steps` (what the vehicle sends) and
+//!   `controller.mpmca.horizon_steps` (what the MPMCA's grid and QP are sized for);
+//! - the cycle time: `prediction.dt`, `controller.mpmca.cycle_time` and the plant's
+//!   `plant.step_s × plant.cycle_steps` (s).
+//!
+//! The `[controller.mpmca]` and `[plant]` sections are also validated here (ranges), so a bad
+//! value fails at load time, not after a minute of set-up.
+
+use controller::MpcConfig;
+use plant::PlantConfig;
+
+use super::{Scenario, ScenarioError};
+
+/// Tolerance on cycle times stated in different units of the same fact, s.
+const CYCLE_TOLERANCE_S: f64 = 1e-9;
+
+impl Scenario {
+    /// The typed `[controller.mpmca]` and `[plant]` sections, range-checked and consistent
+    /// with `[prediction]` (see the module doc). Called by the loader; sessions call it again
+    /// to get the typed values.
+    pub fn controller_and_plant(&self) -> Result<(MpcConfig, PlantConfig), ScenarioError> {
+        let mpc: MpcConfig = self.section("controller.mpmca")?;
+        mpc.validate().map_err(|e| {
+            self.key_error(&format!("controller.mpmca.{}", e.field), e.reason.clone())
+        })?;
+        let plant: PlantConfig = self.section("plant")?;
+        let p = &self.prediction;
+        if p.horizon_steps != mpc.horizon_steps {
+            return Err(self.inconsistent(
+                ("prediction.horizon_steps", p.horizon_steps.to_string()),
+                (
+                    "controller.mpmca.horizon_steps",
+                    mpc.horizon_steps.to_string(),
+                ),
+                "the vehicle's prediction has as many samples as the MPMCA's horizon",
+            ));
+        }
+        if (p.dt - mpc.cycle_time).abs() > CYCLE_TOLERANCE_S {
+            return Err(self.inconsistent(
+                ("prediction.dt", p.dt.to_string()),
+                ("controller.mpmca.cycle_time", mpc.cycle_time.to_string()),
+                "the prediction is sampled at the controller's cycle",
+            ));
+        }
+        let plant_cycle = plant.step_s * plant.cycle_steps as f64;
+        if (plant_cycle - mpc.cycle_time).abs() > CYCLE_TOLERANCE_S {
+            return Err(self.inconsistent(
+                (
+                    "plant.step_s × plant.cycle_steps",
+                    format!("{} × {} = {plant_cycle}", plant.step_s, plant.cycle_steps),
+                ),
+                ("controller.mpmca.cycle_time", mpc.cycle_time.to_string()),
+                "the plant's RSI cycle is the controller's cycle",
+            ));
+        }
+        Ok((mpc, plant))
+    }
+
+    fn inconsistent(&self, a: (&str, String), b: (&str, String), rule: &str) -> ScenarioError {
+        let file = |key: &str| {
+            // The file of the first key path that any layer sets (for a product such as
+            // `plant.step_s × plant.cycle_steps`, its first factor).
+            let first = key.split(' ').next().unwrap_or(key);
+            match self.key_error(first, "") {
+                ScenarioError::Key { file, .. } => file,
+                other => other.to_string(),
+            }
+        };
+        ScenarioError::Inconsistent {
+            file_a: file(a.0),
+            key_a: a.0.to_string(),
+            value_a: a.1,
+            file_b: file(b.0),
+            key_b: b.0.to_string(),
+            value_b: b.1,
+            rule: rule.to_string(),
+        }
+    }
+}
