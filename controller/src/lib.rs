@@ -1,6 +1,7 @@
 //! The MPMCA controller (DESIGN.md section 5): the linearised MPC problem of eq. (7)–(8) with the
-//! oscillation-model augmentation (13)–(15), its QP solvers (a structure-exploiting ADMM/Riccati
-//! solver for the real-time path and Clarabel as the reference), and the real-time iteration.
+//! oscillation-model augmentation (13)–(15), its QP solvers (the structure-exploiting augmented
+//! Lagrangian on the Riccati recursion for the real-time path, ADMM beside it, Clarabel as the
+//! reference), and the real-time iteration.
 //! Never touches a socket or reads a clock: time comes in through [`clock::Clock`].
 
 pub mod admm_solver;

@@ -1,5 +1,5 @@
 //! models crate: pure-math models of cuebench (LTI toolkit, R44 hover helicopter, pilot model,
-//! oscillation model, EDP, washout filters, CMS kinematics). No I/O, no clocks: see
+//! oscillation model, EDP, CMS kinematics). No I/O, no clocks: see
 //! ARCHITECTURE.md.
 
 #![warn(missing_docs)]
