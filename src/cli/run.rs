@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use cuebench::run_folder::{utc_timestamp, write_run_plots, RunFolder, RunInfo, Summary};
-use cuebench::scenario::{resolve, ClockMode};
+use cuebench::scenario::resolve;
 use cuebench::session::{run_session, SessionResult};
 
 use super::progress::CycleProgress;
@@ -38,14 +38,21 @@ pub struct Args {
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let mut scenario = resolve(&args.scenario)?;
+    let mut overrides = toml::Table::new();
     if let Some(d) = args.duration {
         if !(d.is_finite() && d > 0.0 && d <= 24.0 * 3600.0) {
             anyhow::bail!("--duration must be a number of seconds in (0, 86400], got {d}");
         }
-        scenario.duration = d;
+        overrides.insert("duration".into(), toml::Value::Float(d));
     }
     if args.realtime {
-        scenario.clock.mode = ClockMode::Realtime;
+        let mut clock = toml::Table::new();
+        clock.insert("mode".into(), toml::Value::String("realtime".into()));
+        overrides.insert("clock".into(), toml::Value::Table(clock));
+    }
+    if !overrides.is_empty() {
+        // One layer for the command line, so the saved scenario.toml is what ran.
+        scenario = scenario.with_layer("(command line)", overrides)?;
     }
     let folder = RunFolder::create(
         &args.out,

@@ -157,9 +157,35 @@ impl Scenario {
         }
     }
 
-    /// The merged TOML of this scenario (for the run folder: what exactly ran).
+    /// The scenario that runs, as TOML, complete: the merged layers (the embedded default
+    /// documents every key of the typed sections) with `[controller.mpmca]` and `[plant]`
+    /// written out from their typed values, every default expanded. Loading this text again
+    /// gives the same scenario (the run folder's `scenario.toml`; test
+    /// `tests/scenario_round_trip.rs`).
     pub fn merged_toml(&self) -> String {
-        toml::to_string(&self.origins.merged).unwrap_or_default()
+        let mut merged = self.origins.merged.clone();
+        if let Ok((mpc, plant)) = self.controller_and_plant() {
+            let typed = |v: Result<toml::Value, toml::ser::Error>| v.ok();
+            if let Some(toml::Value::Table(c)) = merged.get_mut("controller") {
+                if let Some(v) = typed(toml::Value::try_from(&mpc)) {
+                    c.insert("mpmca".to_string(), v);
+                }
+            }
+            if let Some(v) = typed(toml::Value::try_from(&plant)) {
+                merged.insert("plant".to_string(), v);
+            }
+        }
+        toml::to_string(&merged).unwrap_or_default()
+    }
+
+    /// This scenario with one more layer on top (e.g. the command line's overrides, named
+    /// `file` in errors), merged and validated like a file: the saved scenario then records
+    /// the override, and a bad value is an error naming its key.
+    pub fn with_layer(&self, file: &str, layer: toml::Table) -> Result<Scenario, ScenarioError> {
+        let mut layers: Vec<(String, toml::Table)> =
+            self.origins.layers.iter().skip(1).cloned().collect();
+        layers.push((file.to_string(), layer));
+        Scenario::from_layers(layers)
     }
 
     /// An error about the key at dotted `path`, attributed to the layer that set it.
