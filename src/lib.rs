@@ -2,6 +2,7 @@
 //! benchmarks share (scenarios, the vehicle simulation, metrics, run folders).
 
 pub mod closed_loop_experiments;
+pub mod identify;
 pub mod metrics;
 pub mod nodes;
 pub mod plot;

@@ -3,17 +3,17 @@
 //! minimising eq. (11), reported in Table 2's form, with a Bode plot like Fig. 3.
 //!
 //! Without `--from-csv` it excites each axis closed loop through the MPMCA (the experiment and
-//! the analysis of its record in `identify_experiment.rs`), against the in-process emulator
-//! (`identify_closed_loop.rs`, poles compared with the configured mount modes) or, with
+//! the analysis of its record in `cuebench::identify::experiment`), against the in-process emulator
+//! (`cuebench::identify::closed_loop`, poles compared with the configured mount modes) or, with
 //! `--cms ADDR`, against a remote RSI endpoint (`identify_remote.rs`, mount unknown); with
-//! `--from-csv` it reads a recording (format in `identify_csv.rs`). All call
+//! `--from-csv` it reads a recording (format in `cuebench::identify::recording_csv`). All call
 //! `models::identification::identify_axis`.
 
-use super::identify_closed_loop::{identify_closed_loop, ClosedLoopAxis, MeasuredAlignment};
-use super::identify_csv::{read_recording, AxisRecord, AxisRequest, Recording};
-use super::identify_experiment::ClosedLoopSettings;
 use super::identify_remote::{identify_remote, EndpointClock, RemoteSettings};
 use anyhow::{bail, Context};
+use cuebench::identify::ClosedLoopSettings;
+use cuebench::identify::{identify_closed_loop, ClosedLoopAxis, MeasuredAlignment};
+use cuebench::identify::{read_recording, AxisRecord, AxisRequest, Recording};
 use cuebench::plot::{bode, BodeCurve};
 use models::identification::{
     detect_period, identify_axis, BlaLine, FitSettings, FitStart, IdentificationInput,
@@ -39,7 +39,7 @@ pub enum AxisArg {
 #[derive(clap::Args)]
 pub struct Args {
     /// Recording to identify from (CSV: time, and f̂, f^e, f^m per axis; see the docs of
-    /// `cli/identify_csv.rs`).
+    /// `src/identify/recording_csv.rs`).
     #[arg(long, value_name = "FILE")]
     from_csv: Option<PathBuf>,
     /// Axis to identify.

@@ -1,4 +1,4 @@
-//! `cuebench identify --cms ADDR`: the axis's experiment (`identify_experiment.rs`) against a
+//! `cuebench identify --cms ADDR`: the axis's experiment (`cuebench::identify::experiment`) against a
 //! remote RSI endpoint (`cuebench plant`, or the real machine) instead of the in-process plant.
 //! This process is the endpoint's controller: the MPMCA node (`hil::runtime::MpmcaNode` with
 //! `cuebench::nodes::CueingClient`, as `cuebench mpmca`) says hello to ADDR and answers its
@@ -26,8 +26,8 @@ use cuebench::session::{
 use hil::rsi::ClientSettings;
 use hil::runtime::{MpmcaNode, NodeError, VehicleNode};
 
-use super::identify_closed_loop::{ClosedLoopAxis, MeasuredAlignment};
-use super::identify_experiment::{AxisExperiment, ClosedLoopSettings};
+use cuebench::identify::{AxisExperiment, ClosedLoopSettings};
+use cuebench::identify::{ClosedLoopAxis, MeasuredAlignment};
 
 /// Who paces the cycles of the remote session.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]

@@ -1,16 +1,22 @@
-//! The paper's closed-loop experiments on the bench: Experiment II (prediction: EDP over an α
+//! The paper's closed-loop experiments on the bench: Experiment I (OM on and off, Table 3),
+//! Experiment II (prediction: EDP over an α
 //! grid against PMP on recorded hover trials, Fig. 18) and Experiment III (hover score D of
 //! eq. (29) with the MPMCA and with the CWA for several synthetic pilots).
 
 mod alpha_grid;
 mod cwa_experiment;
 mod hover_trials;
+mod oscillation_experiment;
 mod parallel_sessions;
 mod prediction_experiment;
 
 pub use alpha_grid::{experiment_alpha_grid, log_spaced, ALPHA_COUNT, ALPHA_MAX, ALPHA_MIN};
 pub use cwa_experiment::{run_cwa_experiment, CwaExperimentSettings, CwaReport, PilotHoverScores};
 pub use hover_trials::{hover_trial_csv, hover_trial_path, TRIAL_DURATION_S};
+pub use oscillation_experiment::{
+    axis_row, rms_error, run_oscillation_experiment, verdict, AxisRow, OscillationReport,
+    OscillationSettings, Verdict,
+};
 pub use parallel_sessions::{run_parallel, SharedProgress};
 pub use prediction_experiment::{
     aggregate, cycles_per_session, prediction_scenario, run_prediction_experiment,

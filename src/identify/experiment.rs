@@ -6,10 +6,10 @@
 //! one lead-in period plus whole periods and handed to `identify_axis` at exactly the bins the
 //! vehicle's sum of sines excites.
 
+use crate::run_folder::CycleRecord;
+use crate::scenario::Scenario;
+use crate::vehicle::SumOfSines;
 use anyhow::{bail, Context};
-use cuebench::run_folder::CycleRecord;
-use cuebench::scenario::Scenario;
-use cuebench::vehicle::SumOfSines;
 use models::identification::{
     identify_axis, FitSettings, IdentificationInput, IdentifiedOm, LineSelection, RecordLayout,
 };
@@ -81,7 +81,7 @@ impl AxisExperiment {
 
     /// Cycles the session runs (the scenario's duration).
     pub fn cycles(&self) -> u64 {
-        cuebench::session::session_cycles(&self.scenario, self.sample_time_s())
+        crate::session::session_cycles(&self.scenario, self.sample_time_s())
     }
 
     /// Identifies the OM of this axis from `records`, one per control cycle from the start of
@@ -146,7 +146,7 @@ fn axis_scenario(axis: char, settings: &ClosedLoopSettings) -> anyhow::Result<(S
         );
     }
     let name = format!("sum-of-sines-f{axis}");
-    let mut scenario = cuebench::scenario::by_name(&name)?;
+    let mut scenario = crate::scenario::by_name(&name)?;
     let dt = scenario.prediction.dt;
     let period = settings
         .period_s

@@ -4,9 +4,9 @@
 //! analysed by the shared `AxisExperiment::identify` and the poles compared with the emulator's
 //! configured mount mode.
 
-use super::identify_experiment::{channel_index, AxisExperiment, ClosedLoopSettings};
+use super::experiment::{channel_index, AxisExperiment, ClosedLoopSettings};
+use crate::session::{run_session, SessionParts};
 use anyhow::Context;
-use cuebench::session::{run_session, SessionParts};
 use models::identification::{IdentifiedOm, RecordLayout};
 use plant::MountMode;
 

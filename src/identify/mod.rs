@@ -1,0 +1,14 @@
+//! Closed-loop identification of the oscillation model on the bench (paper section 4.1, eq.
+//! (9)–(11), Table 2, Fig. 3): the per-axis multisine experiment and the analysis of its record
+//! (`experiment.rs`), the run against the in-process emulator with its configured mount modes
+//! for comparison (`closed_loop.rs`), and recordings read from CSV (`recording_csv.rs`). The
+//! estimation itself is `models::identification`; the CLI (`src/cli/identify*.rs`) parses and
+//! prints.
+
+pub mod closed_loop;
+pub mod experiment;
+pub mod recording_csv;
+
+pub use closed_loop::{identify_closed_loop, ClosedLoopAxis, MeasuredAlignment};
+pub use experiment::{channel_index, AxisExperiment, ClosedLoopSettings};
+pub use recording_csv::{read_recording, AxisRecord, AxisRequest, Recording};
