@@ -79,6 +79,85 @@ pub enum StopReason {
     },
 }
 
+/// The axis's name in q order (0 = rail, 1..=6 = A1..A6, 7 = cabin), for messages.
+fn axis_name(axis: usize) -> String {
+    match axis {
+        0 => "rail".to_string(),
+        7 => "cabin axis".to_string(),
+        i => format!("A{i}"),
+    }
+}
+
+impl std::fmt::Display for StopReason {
+    /// The reason in words, with the values that triggered it (SI: m or rad, per s, per s²).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Requested => write!(f, "stop requested"),
+            Self::NonFiniteCommand { axis } => {
+                write!(f, "non-finite command on the {}", axis_name(*axis))
+            }
+            Self::PositionLimit {
+                axis,
+                value,
+                min,
+                max,
+            } => write!(
+                f,
+                "{} commanded to {value} outside its position range {min} .. {max}",
+                axis_name(*axis)
+            ),
+            Self::VelocityLimit { axis, value, limit } => write!(
+                f,
+                "{} commanded at velocity {value} beyond its limit ±{limit}",
+                axis_name(*axis)
+            ),
+            Self::AccelerationLimit { axis, value, limit } => write!(
+                f,
+                "{} commanded at acceleration {value} beyond its limit ±{limit}",
+                axis_name(*axis)
+            ),
+            Self::NotStoppable {
+                axis,
+                velocity,
+                distance,
+            } => write!(
+                f,
+                "{} at velocity {velocity} could not stop within the {distance} left to its limit",
+                axis_name(*axis)
+            ),
+            Self::MissingCommands { count } => {
+                write!(f, "{count} consecutive cycles without a command")
+            }
+            Self::Clearance {
+                distance_m,
+                cabin_shape,
+                other_shape,
+            } => write!(
+                f,
+                "clearance {distance_m:.3} m between {cabin_shape} and {other_shape} below the minimum"
+            ),
+            Self::ClearancePredicted {
+                distance_m,
+                cabin_shape,
+                other_shape,
+            } => write!(
+                f,
+                "commanded pose would bring {cabin_shape} within {distance_m:.3} m of {other_shape}"
+            ),
+        }
+    }
+}
+
+impl std::fmt::Display for StopEvent {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "controlled stop at cycle {}: {}",
+            self.cycle, self.reason
+        )
+    }
+}
+
 /// A controlled stop: why and when it started.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StopEvent {

@@ -94,13 +94,25 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             p.clearance_min_m,
             p.stop
                 .as_ref()
-                .map_or("none".to_string(), |s| format!("{s:?}")),
+                .map_or("none".to_string(), |s| s.to_string()),
             result.plant_node.server.late
         );
         println!("run folder: {}", folder.path().display());
     }
+    // A session the plant had to stop did not run as asked: say why, and fail (the folder
+    // keeps everything recorded up to the stop).
+    if let Some(stop) = &result.plant_summary.stop {
+        anyhow::bail!(
+            "session `{}` ended in a plant safety stop ({stop}); its record is in {}",
+            scenario.name,
+            folder.path().display()
+        );
+    }
     Ok(())
 }
+
+/// Version of the layout of `summary.json` (raised when a key changes meaning or goes away).
+pub const SUMMARY_FORMAT_VERSION: u32 = 2;
 
 fn run_info(scenario: &cuebench::scenario::Scenario, result: &SessionResult) -> RunInfo {
     RunInfo {
@@ -136,17 +148,23 @@ pub fn write_outputs(
         "velocity_usage_max": p.velocity_usage_max,
         "acceleration_usage_max": p.acceleration_usage_max,
         "position_excess_max": p.position_excess_max,
-        "stop": p.stop.as_ref().map(|s| format!("{s:?}")),
+        "stop": p.stop.as_ref().map(|s| serde_json::json!({
+            "cycle": s.cycle,
+            "reason": s.reason.to_string(),
+            "detail": s.reason,
+        })),
     });
     json["protocol"] = serde_json::json!({
         "cycles": node.cycles,
         "replies_fresh": node.server.fresh,
         "replies_late": node.server.late,
         "datagrams_foreign": node.server.foreign,
-        "cycle_jitter": format!("{:?}", node.jitter),
+        "cycle_jitter_us": node.jitter,
         "overruns": node.overruns,
         "measurement_lag_cycles": result.measurement_lag_cycles,
     });
+    json["format_version"] = serde_json::json!(SUMMARY_FORMAT_VERSION);
+    json["run_folder"] = serde_json::json!(folder.path().display().to_string());
     let text = serde_json::to_string_pretty(&json)?;
     std::fs::write(folder.file("summary.json"), &text)
         .with_context(|| format!("writing {}", folder.file("summary.json").display()))?;

@@ -9,7 +9,7 @@ pub struct CycleJitter {
 }
 
 /// Summary of [`CycleJitter`], µs.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct JitterSummary {
     /// Cycles measured.
     pub count: usize,
