@@ -2,6 +2,7 @@
 //! benchmarks share (scenarios, the vehicle simulation, metrics, run folders).
 
 pub mod closed_loop_experiments;
+pub mod fixture_path;
 pub mod identify;
 pub mod metrics;
 pub mod nodes;

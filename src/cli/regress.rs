@@ -50,6 +50,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         filter: args.filter.clone(),
         update: args.update,
     };
+    // The default `fixtures` is found from any directory (the source tree's).
+    let fixtures = cuebench::fixture_path::resolve_fixture(&args.fixtures);
+    let args = Args { fixtures, ..args };
     let scenarios = select(regress_registry(&args.fixtures), &options);
     if scenarios.is_empty() {
         anyhow::bail!(

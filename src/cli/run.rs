@@ -81,7 +81,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
         })),
     )
-    .with_context(|| format!("session `{}`", scenario.name))?;
+    .with_context(|| format!("session `{}`", scenario.name));
+    let result = match result {
+        Ok(r) => r,
+        Err(e) => {
+            // Nothing was recorded (the recording is written after the session): leave no
+            // half-made run folder behind.
+            let _ = std::fs::remove_dir_all(folder.path());
+            return Err(e);
+        }
+    };
     bar.finish();
     let (summary, json) = write_outputs(&folder, &scenario, &result)?;
     if args.json {

@@ -85,8 +85,10 @@ impl RecordedInputs {
         Ok(RecordedInputs { dt, inputs })
     }
 
-    /// Reads and parses a file.
+    /// Reads and parses a file (a relative path not found from the working directory is
+    /// looked up in the source tree, [`crate::fixture_path::resolve_fixture`]).
     pub fn read(path: &std::path::Path, dt: f64) -> Result<RecordedInputs, VehicleError> {
+        let path = &crate::fixture_path::resolve_fixture(path);
         let text = std::fs::read_to_string(path).map_err(|source| VehicleError::Read {
             file: path.display().to_string(),
             source,

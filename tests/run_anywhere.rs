@@ -1,0 +1,65 @@
+//! `cuebench` from any working directory (issue 19): the fixtures the defaults name (the
+//! recorded hover trials, the regression goldens) are found, and a run that fails before its
+//! session records anything leaves no run folder behind.
+
+use std::process::Command;
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("cuebench-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn the_recorded_hover_and_the_regression_list_run_outside_the_repository() {
+    let dir = temp_dir("anywhere");
+    let o = Command::new(env!("CARGO_BIN_EXE_cuebench"))
+        .current_dir(&dir)
+        .args([
+            "run",
+            "--scenario",
+            "hover-recorded",
+            "--duration",
+            "0.3",
+            "--quiet",
+        ])
+        .args(["--json", "--out", "out"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // 0.3 s at 12 ms = 25 cycles (and the final state's row).
+    assert_eq!(summary["cycles"], 26, "{summary}");
+    let o = Command::new(env!("CARGO_BIN_EXE_cuebench"))
+        .current_dir(&dir)
+        .args(["regress", "--list"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("hover-trial-1"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_failed_start_leaves_no_run_folder() {
+    let dir = temp_dir("failed-start");
+    std::fs::write(
+        dir.join("s.toml"),
+        "[vehicle]\nsource = \"recorded\"\n[vehicle.recorded]\nfile = \"no-such-trial.csv\"\n",
+    )
+    .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_cuebench"))
+        .current_dir(&dir)
+        .args(["run", "--scenario", "s.toml", "--quiet", "--out", "out"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("no-such-trial.csv"), "{err}");
+    let left: Vec<_> = std::fs::read_dir(dir.join("out"))
+        .map(|r| r.flatten().map(|e| e.path()).collect())
+        .unwrap_or_default();
+    assert!(left.is_empty(), "left behind: {left:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
