@@ -215,3 +215,68 @@ fn errors_name_file_line_and_column() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn identifies_from_a_run_folders_own_recording() {
+    // Issue 19: `identify --from-csv` reads the `recording.csv` that `cuebench run` writes
+    // (before, it asked for `specific_force_reference_y`). A short multisine run (3 s period,
+    // lead-in and two periods; the CWA drives, since identification cancels whatever the
+    // controller does between f̂ and f^e) on the default emulator, then the fit: the lateral
+    // pole pair lands on the emulator's mount, calibrated to Table 2's y poles.
+    let dir = temp_dir("own-recording");
+    let scenario = write(
+        &dir,
+        "sos.toml",
+        "base = \"sum-of-sines-fy\"\nduration = 9.5\n[controller]\nkind = \"cwa\"\n\
+         [vehicle.sum_of_sines]\nperiod = 3.0\n",
+    );
+    let out = dir.join("runs");
+    let run = cuebench(&[
+        "run",
+        "--scenario",
+        &scenario,
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let folder = std::fs::read_dir(&out)
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path();
+    let recording = folder.join("recording.csv");
+    let id = cuebench(&[
+        "identify",
+        "--from-csv",
+        recording.to_str().unwrap(),
+        "--axis",
+        "y",
+        "--json",
+    ]);
+    assert!(
+        id.status.success(),
+        "{}",
+        String::from_utf8_lossy(&id.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&id.stdout).unwrap();
+    let poles = &report["axes"][0]["poles"];
+    let table2 = models::oscillation::OscillationModel::default().y.poles;
+    let omega = poles["omega"].as_f64().unwrap();
+    let zeta = poles["zeta"].as_f64().unwrap();
+    assert!(
+        (omega / table2.omega - 1.0).abs() < 0.03 && (zeta - table2.zeta).abs() < 0.02,
+        "identified poles [{zeta}, {omega}] vs Table 2 [{}, {}]",
+        table2.zeta,
+        table2.omega
+    );
+    // The NaN tail of the aligned f^m is left out: 9.5 s = 792 cycles less the lag.
+    let samples = report["samples"].as_u64().unwrap();
+    assert!((780..792).contains(&samples), "{samples} samples");
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -11,7 +11,10 @@
 //! | `specific_force_expected_a` | `f_exp_a_mps2` | m/s^2 | f^e, the MPMCA's expected output |
 //! | `specific_force_measured_a` | `f_meas_a_mps2` | m/s^2 | f^m, measured at the head |
 //!
-//! Other columns are ignored. Every error names the file, and where it applies the line and
+//! A run folder's `recording.csv` (`time[s]`, `reference_fa`, `expected_fa`, `measured_fa`;
+//! f^m already aligned to the cycle whose command produced it) is read as it is: its last rows,
+//! whose f^m lies beyond the session (NaN), are left out. A non-finite value anywhere else is
+//! an error. Other columns are ignored. Every error names the file, and where it applies the line and
 //! column.
 
 use anyhow::{anyhow, bail, Context};
@@ -53,9 +56,14 @@ fn classify(name: &str) -> Option<Option<(char, usize)>> {
     if name == "time" || name == "t_s" {
         return Some(None);
     }
+    /// The run folder's recording names the roles so (`crate::run_folder::recording_header`).
+    const RECORDING_ROLES: [&str; 3] = ["reference", "expected", "measured"];
     for axis in ['x', 'y', 'z'] {
         for (role, (long, short)) in ROLES.iter().enumerate() {
-            if name == format!("{long}_{axis}") || name == format!("{short}_{axis}_mps2") {
+            if name == format!("{long}_{axis}")
+                || name == format!("{short}_{axis}_mps2")
+                || name == format!("{}_f{axis}", RECORDING_ROLES[role])
+            {
                 return Some(Some((axis, role)));
             }
         }
@@ -162,6 +170,7 @@ pub fn read_recording(path: &Path, request: AxisRequest) -> anyhow::Result<Recor
     }
 
     let mut time = Vec::new();
+    let mut row_lines = Vec::new();
     let mut signals: Vec<[Vec<f64>; 3]> = vec![Default::default(); axes_present.len()];
     let width = names.len();
     for (line, row) in lines {
@@ -181,13 +190,6 @@ pub fn read_recording(path: &Path, request: AxisRequest) -> anyhow::Result<Recor
                     cells[c]
                 )
             })?;
-            if !v.is_finite() {
-                bail!(
-                    "{file}:{line}: column {} `{}`: value {v} is not finite",
-                    c + 1,
-                    names[c]
-                );
-            }
             Ok(v)
         };
         time.push(parse(time_col)?);
@@ -195,6 +197,32 @@ pub fn read_recording(path: &Path, request: AxisRequest) -> anyhow::Result<Recor
             for role in 0..3 {
                 sig[role].push(parse(cols[role])?);
             }
+        }
+        row_lines.push(line);
+    }
+    // Non-finite values may only end the record (the measurement-alignment tail of a run
+    // folder's recording); they and every row after the first are left out.
+    let finite_row = |k: usize| {
+        time[k].is_finite()
+            && signals
+                .iter()
+                .all(|sig| sig.iter().all(|column| column[k].is_finite()))
+    };
+    let kept = (0..time.len())
+        .find(|&k| !finite_row(k))
+        .unwrap_or(time.len());
+    if let Some(k) = (kept..time.len()).find(|&k| finite_row(k)) {
+        bail!(
+            "{file}:{}: a value is not finite, yet line {} after it is: only the record's last \
+             rows may be non-finite",
+            row_lines[kept],
+            row_lines[k]
+        );
+    }
+    time.truncate(kept);
+    for sig in signals.iter_mut() {
+        for column in sig.iter_mut() {
+            column.truncate(kept);
         }
     }
     let n = time.len();
