@@ -65,7 +65,7 @@ fn main() -> anyhow::Result<()> {
         },
     );
     folder.write_summary(&summary)?;
-    write_run_plots(folder.path(), &records)?;
+    write_run_plots(folder.path(), &records, None)?;
     println!("{}\n{}", folder.path().display(), summary.table());
     Ok(())
 }

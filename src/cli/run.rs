@@ -177,6 +177,9 @@ pub fn write_outputs(
     let text = serde_json::to_string_pretty(&json)?;
     std::fs::write(folder.file("summary.json"), &text)
         .with_context(|| format!("writing {}", folder.file("summary.json").display()))?;
-    write_run_plots(folder.path(), &result.records)?;
+    let budget = cuebench::session::SessionParts::from_scenario(scenario)?
+        .step_budget(scenario.clock.mode)
+        .map(|b| b.as_secs_f64());
+    write_run_plots(folder.path(), &result.records, budget)?;
     Ok((summary, text))
 }

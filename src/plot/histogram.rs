@@ -32,18 +32,33 @@ pub fn bin(values: &[f64], bins: usize) -> Vec<(f64, f64, usize)> {
         .collect()
 }
 
-/// Writes a PNG histogram of `values` with `bins` equal-width bins to `path` (y: count).
+/// A vertical line drawn across a histogram (a limit, a budget), with its legend label.
+pub struct Marker {
+    /// Where, in the x unit.
+    pub x: f64,
+    /// Legend text, e.g. "budget 9.6 ms".
+    pub label: String,
+}
+
+/// Writes a PNG histogram of `values` with `bins` equal-width bins to `path` (y: count, whole
+/// numbers), with optional vertical `markers` (each in the legend).
 pub fn histogram(
     path: &Path,
     title: &str,
     x_label: &str,
     values: &[f64],
     bins: usize,
+    markers: &[Marker],
 ) -> anyhow::Result<()> {
     ensure_registered();
     let e = |w| plot_error(w);
     let counts = bin(values, bins);
-    let (x0, x1) = padded_range(counts.iter().flat_map(|b| [b.0, b.1]));
+    let (x0, x1) = padded_range(
+        counts
+            .iter()
+            .flat_map(|b| [b.0, b.1])
+            .chain(markers.iter().map(|m| m.x)),
+    );
     let top = counts.iter().map(|b| b.2).max().unwrap_or(1).max(1) as f64 * 1.05;
     let root = BitMapBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(e("fill"))?;
@@ -58,6 +73,14 @@ pub fn histogram(
         .configure_mesh()
         .x_desc(x_label)
         .y_desc("count")
+        .y_label_formatter(&|v| {
+            // Counts are whole numbers: label only the integer ticks.
+            if (v - v.round()).abs() < 1e-9 {
+                format!("{}", v.round() as i64)
+            } else {
+                String::new()
+            }
+        })
         .label_style((FAMILY, 16))
         .axis_desc_style((FAMILY, 18))
         .draw()
@@ -70,6 +93,24 @@ pub fn histogram(
                 .map(|&(a, b, n)| Rectangle::new([(a, 0.0), (b, n as f64)], c.mix(0.7).filled())),
         )
         .map_err(e("bars"))?;
+    for (i, m) in markers.iter().enumerate() {
+        let c = colour(i + 1);
+        chart
+            .draw_series(LineSeries::new([(m.x, 0.0), (m.x, top)], c.stroke_width(3)))
+            .map_err(e("marker"))?
+            .label(m.label.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(3)));
+    }
+    if !markers.is_empty() {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font((FAMILY, 16))
+            .draw()
+            .map_err(e("legend"))?;
+    }
     root.present()
         .map_err(|err| anyhow::anyhow!("writing {}: {err:?}", path.display()))
 }

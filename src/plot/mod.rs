@@ -4,7 +4,7 @@
 //! ```ignore
 //! plot::lines(path, "title", "t [s]", "f [m/s²]", &[Series::new("fx", points)])?;
 //! plot::bode(path, "Height loop", &[BodeCurve::new("Y·H", bode_points)], &[])?;
-//! plot::histogram(path, "title", "error [m/s²]", &values, 40)?;
+//! plot::histogram(path, "title", "error [m/s²]", &values, 40, &[])?;
 //! ```
 
 // Shared by several subcommands; not every one uses every function yet.
@@ -18,8 +18,8 @@ mod series;
 mod style;
 
 pub use bode::{bode, BodeCurve};
-pub use histogram::histogram;
-pub use lines::lines;
+pub use histogram::{histogram, Marker};
+pub use lines::{lines, lines_grid, Panel};
 pub use series::Series;
 
 #[cfg(test)]

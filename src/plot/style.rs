@@ -5,16 +5,18 @@ use plotters::style::RGBColor;
 /// Image size, pixels.
 pub const SIZE: (u32, u32) = (1200, 800);
 
-/// Series colours in order (cycled).
+/// Series colours in order (cycled): the Okabe–Ito palette (Okabe & Ito 2008, "Color
+/// Universal Design"), told apart with every common form of colour blindness; yellow last, as
+/// it is faint on white.
 pub const COLOURS: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(255, 127, 14),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(23, 190, 207),
+    RGBColor(0, 114, 178),   // blue
+    RGBColor(213, 94, 0),    // vermillion
+    RGBColor(0, 158, 115),   // bluish green
+    RGBColor(230, 159, 0),   // orange
+    RGBColor(204, 121, 167), // reddish purple
+    RGBColor(86, 180, 233),  // sky blue
+    RGBColor(0, 0, 0),       // black
+    RGBColor(240, 228, 66),  // yellow
 ];
 
 /// The i-th series colour.

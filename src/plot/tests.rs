@@ -69,7 +69,7 @@ fn lines_bode_and_histogram_write_pngs() {
     let values: Vec<f64> = (0..1000)
         .map(|i| ((i * 7919) % 1000) as f64 / 100.0)
         .collect();
-    histogram(&p3, "Test histogram", "x", &values, 30).unwrap();
+    histogram(&p3, "Test histogram", "x", &values, 30, &[]).unwrap();
     assert_png_with_content(&p3);
     let _ = std::fs::remove_dir_all(p1.parent().unwrap());
 }

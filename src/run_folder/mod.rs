@@ -11,7 +11,7 @@ mod summary;
 pub use cycle_record::CycleRecord;
 pub use recording_csv::{recording_header, RecordingWriter};
 pub use run_folder::{utc_timestamp, RunFolder, RECORDING_FILE, SCENARIO_FILE, SUMMARY_FILE};
-pub use run_plots::write_run_plots;
+pub use run_plots::{write_run_plots, OVERVIEW_PLOT};
 pub use summary::{AxisValues, ChannelValues, RunInfo, Summary};
 
 #[cfg(test)]

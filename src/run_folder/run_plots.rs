@@ -1,5 +1,6 @@
 //! The run folder's PNG plots: per channel ŷ, y^e, y^m and y^cwa against time (paper Fig. 14
-//! for the specific forces, Fig. 15 for the angular rates), and a solver-time histogram.
+//! for the specific forces, Fig. 15 for the angular rates), all six in one overview figure, and
+//! a solver-time histogram with the real-time budget marked.
 
 use std::path::{Path, PathBuf};
 
@@ -33,10 +34,19 @@ fn channel_series(
         .then(|| Series::new(name, points))
 }
 
-/// Writes the six channel plots and `solver_time_histogram.png` (if any solver time is finite)
-/// into `dir`; returns the files written.
-pub fn write_run_plots(dir: &Path, records: &[CycleRecord]) -> anyhow::Result<Vec<PathBuf>> {
+/// File of the six-channel overview.
+pub const OVERVIEW_PLOT: &str = "overview.png";
+
+/// Writes the six channel plots, the overview of all six (`overview.png`) and
+/// `solver_time_histogram.png` (if any solver time is finite, with `budget_s`, the real-time
+/// step budget, marked when there is one) into `dir`; returns the files written.
+pub fn write_run_plots(
+    dir: &Path,
+    records: &[CycleRecord],
+    budget_s: Option<f64>,
+) -> anyhow::Result<Vec<PathBuf>> {
     let mut written = Vec::new();
+    let mut panels = Vec::new();
     for (c, (stem, title, y_label)) in CHANNEL_PLOTS.iter().enumerate() {
         let series: Vec<Series> = [
             channel_series(records, "reference ŷ", c, |r| r.reference),
@@ -50,7 +60,21 @@ pub fn write_run_plots(dir: &Path, records: &[CycleRecord]) -> anyhow::Result<Ve
         let path = dir.join(format!("{stem}.png"));
         plot::lines(&path, title, "time [s]", y_label, &series)?;
         written.push(path);
+        panels.push(plot::Panel {
+            title: title.to_string(),
+            y_label: y_label.to_string(),
+            series,
+        });
     }
+    let path = dir.join(OVERVIEW_PLOT);
+    plot::lines_grid(
+        &path,
+        "Reference, expected and measured output (Fig. 14/15)",
+        "time [s]",
+        (2, 3),
+        &panels,
+    )?;
+    written.push(path);
     let times_ms: Vec<f64> = records
         .iter()
         .map(|r| r.solver_time * 1e3)
@@ -64,6 +88,13 @@ pub fn write_run_plots(dir: &Path, records: &[CycleRecord]) -> anyhow::Result<Ve
             "solver time [ms]",
             &times_ms,
             HISTOGRAM_BINS,
+            &budget_s
+                .map(|b| plot::Marker {
+                    x: b * 1e3,
+                    label: format!("budget {:.1} ms", b * 1e3),
+                })
+                .into_iter()
+                .collect::<Vec<_>>(),
         )?;
         written.push(path);
     }

@@ -52,8 +52,9 @@ fn vehicle_and_cwa_session_writes_a_complete_run_folder() {
     };
     let summary = Summary::from_records(&records, &info);
     folder.write_summary(&summary).unwrap();
-    let plots = write_run_plots(folder.path(), &records).unwrap();
-    assert_eq!(plots.len(), 7);
+    // Six channels, the overview and the histogram (with a 9.6 ms budget marked).
+    let plots = write_run_plots(folder.path(), &records, Some(0.0096)).unwrap();
+    assert_eq!(plots.len(), 8);
     for p in &plots {
         assert!(
             std::fs::metadata(p).unwrap().len() > 5_000,
