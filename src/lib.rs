@@ -9,4 +9,5 @@ pub mod regress;
 pub mod run_folder;
 pub mod scenario;
 pub mod session;
+pub mod sweep;
 pub mod vehicle;

@@ -39,6 +39,10 @@ enum Command {
     /// Emulated-hardware regression suite: scenarios and fault injection against golden
     /// figures (`fixtures/golden`), pass/fail table, nonzero exit on failure.
     Regress(cli::regress::Args),
+    /// Sweeps of sessions as jobs: plan points, run them (locally or as a Slurm array), merge
+    /// the complete ones into the experiment's report.
+    #[command(subcommand)]
+    Sweep(cli::sweep::Command),
 }
 
 #[derive(Subcommand)]
@@ -92,6 +96,7 @@ fn main() -> std::process::ExitCode {
         Command::Experiment(Experiment::Cwa(a)) => cli::experiment_cwa::run(a),
         Command::Experiment(Experiment::Oscillation(a)) => cli::experiment_oscillation::run(a),
         Command::Regress(a) => cli::regress::run(a),
+        Command::Sweep(c) => cli::sweep::run(c),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -1,15 +1,13 @@
 //! `cuebench experiment cwa`: Experiment III. Hover score D (29) and J_y (27) of synthetic
 //! pilots (seeds 1..N) with the MPMCA and with the CWA; writes `cwa.json` and `cwa.csv` into a
-//! new run folder.
+//! new run folder. It is the sweep `experiment-cwa` (`fixtures/sweeps/experiment-cwa.toml`)
+//! planned into `<run folder>/sweep`, run on this machine and merged.
 
 use std::path::PathBuf;
 
-use cuebench::closed_loop_experiments::{
-    cycles_per_session, run_cwa_experiment, CwaExperimentSettings,
-};
+use cuebench::closed_loop_experiments::CwaExperimentSettings;
 use cuebench::run_folder::{utc_timestamp, RunFolder};
-
-use super::progress::CycleProgress;
+use cuebench::sweep::cwa_sweep;
 
 /// Options of `cuebench experiment cwa`.
 #[derive(clap::Args)]
@@ -41,41 +39,25 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if args.pilots == 0 {
         anyhow::bail!("--pilots must be at least 1");
     }
-    let mut settings = CwaExperimentSettings {
-        seeds: (1..=args.pilots).collect(),
-        duration: args.duration,
-        ..Default::default()
+    let settings = CwaExperimentSettings::default();
+    let jobs = match args.jobs {
+        Some(0) => anyhow::bail!("--jobs must be at least 1"),
+        Some(j) => j,
+        None => settings.jobs,
     };
-    if let Some(j) = args.jobs {
-        if j == 0 {
-            anyhow::bail!("--jobs must be at least 1");
-        }
-        settings.jobs = j;
-    }
-    let sessions = 2 * settings.seeds.len();
-    let bar = CycleProgress::new(
-        "cwa",
-        sessions as u64 * cycles_per_session(settings.duration),
-        &format!(
-            "{{elapsed_precise}} [{{bar:40}}] {{pos}}/{{len}} cycles of {sessions} sessions, eta {{eta}}"
-        ),
-        false,
-    );
-    let report = run_cwa_experiment(&settings, Some(bar.shared()))?;
-    bar.finish();
+    let seeds: Vec<u64> = (1..=args.pilots).collect();
+    let spec = cwa_sweep(&seeds, args.duration, settings.hover_score_start);
     let folder = RunFolder::create(
         &args.out,
         "experiment-cwa",
         &utc_timestamp(std::time::SystemTime::now()),
     )?;
-    for (name, text) in [("cwa.json", report.to_json()), ("cwa.csv", report.csv())] {
-        std::fs::write(folder.file(name), text)
-            .map_err(|e| anyhow::anyhow!("writing {}: {e}", folder.file(name).display()))?;
-    }
+    // The sweep path (plan → run every point → merge), the same as `cuebench sweep`.
+    let o = super::sweep::plan_run_merge(&spec, folder.path(), jobs)?;
     if args.json {
-        println!("{}", report.to_json());
+        println!("{}", o.json);
     } else {
-        print!("{}", report.table());
+        print!("{}", o.table);
         println!("run folder: {}", folder.path().display());
     }
     Ok(())

@@ -1,16 +1,17 @@
 //! `cuebench experiment prediction`: Experiment II (Fig. 18). EDP at 13 log-spaced α in
 //! 0.1–10 and PMP, closed loop on the recorded hover trials; J_y (27) and e (28) averaged over
 //! trials; writes `prediction.json`, `prediction_means.csv`, `prediction_sessions.csv` and
-//! `fig18_jy_vs_alpha.png` into a new run folder.
+//! `fig18_jy_vs_alpha.png` into a new run folder. It is the sweep `experiment-prediction`
+//! (`fixtures/sweeps/experiment-prediction.toml`) planned into `<run folder>/sweep`, run on this
+//! machine and merged.
 
 use std::path::PathBuf;
 
 use cuebench::closed_loop_experiments::{
-    cycles_per_session, run_prediction_experiment, PredictionExperimentSettings,
+    hover_trial_path, PredictionExperimentSettings, Predictor,
 };
 use cuebench::run_folder::{utc_timestamp, RunFolder};
-
-use super::progress::CycleProgress;
+use cuebench::sweep::prediction_sweep;
 
 /// Options of `cuebench experiment prediction`.
 #[derive(clap::Args)]
@@ -61,48 +62,35 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             args.duration
         );
     }
-    let mut settings = PredictionExperimentSettings {
-        trials: parse_trials(&args.trials)?,
-        trials_dir: args.trials_dir,
-        duration: args.duration,
-        ..Default::default()
-    };
-    if let Some(j) = args.jobs {
-        if j == 0 {
-            anyhow::bail!("--jobs must be at least 1");
+    let trials = parse_trials(&args.trials)?;
+    for &t in &trials {
+        let file = hover_trial_path(&args.trials_dir, t);
+        if !file.is_file() {
+            anyhow::bail!("trial {t}: recorded inputs {} not found", file.display());
         }
-        settings.jobs = j;
     }
-    let sessions = settings.trials.len() * settings.predictors.len();
-    let total = sessions as u64 * cycles_per_session(settings.duration);
-    let bar = CycleProgress::new(
-        "prediction",
-        total,
-        &format!(
-            "{{elapsed_precise}} [{{bar:40}}] {{pos}}/{{len}} cycles of {sessions} sessions, {} jobs, eta {{eta}}",
-            settings.jobs
-        ),
-        false,
+    let jobs = match args.jobs {
+        Some(0) => anyhow::bail!("--jobs must be at least 1"),
+        Some(j) => j,
+        None => PredictionExperimentSettings::default().jobs,
+    };
+    let spec = prediction_sweep(
+        &trials,
+        &args.trials_dir,
+        args.duration,
+        &Predictor::experiment_set(),
     );
-    let report = run_prediction_experiment(&settings, Some(bar.shared()))?;
-    bar.finish();
     let folder = RunFolder::create(
         &args.out,
         "experiment-prediction",
         &utc_timestamp(std::time::SystemTime::now()),
     )?;
-    let write = |name: &str, text: String| {
-        std::fs::write(folder.file(name), text)
-            .map_err(|e| anyhow::anyhow!("writing {}: {e}", folder.file(name).display()))
-    };
-    write("prediction.json", report.to_json())?;
-    write("prediction_means.csv", report.means_csv())?;
-    write("prediction_sessions.csv", report.sessions_csv())?;
-    report.plot(&folder.file("fig18_jy_vs_alpha.png"))?;
+    // The sweep path (plan → run every point → merge), the same as `cuebench sweep`.
+    let o = super::sweep::plan_run_merge(&spec, folder.path(), jobs)?;
     if args.json {
-        println!("{}", report.to_json());
+        println!("{}", o.json);
     } else {
-        print!("{}", report.table());
+        print!("{}", o.table);
         println!("run folder: {}", folder.path().display());
     }
     Ok(())

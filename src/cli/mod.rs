@@ -21,3 +21,4 @@ pub mod node_vehicle;
 mod progress;
 pub mod regress;
 pub mod run;
+pub mod sweep;

@@ -10,10 +10,9 @@ use std::sync::Arc;
 use serde::Serialize;
 
 use super::parallel_sessions::{run_parallel, SharedProgress};
-use super::prediction_experiment::{early_stop, session_progress};
-use crate::run_folder::{RunInfo, Summary};
+use super::prediction_experiment::session_progress;
+use super::session_figures::{measure_session, SessionFigures};
 use crate::scenario::{ControllerKind, Scenario};
-use crate::session::{run_session, session_cycles};
 
 /// Settings of Experiment III.
 #[derive(Debug, Clone, PartialEq)]
@@ -109,46 +108,66 @@ pub fn run_cwa_experiment(
     }
     let done = Arc::new(AtomicU64::new(0));
     let results = run_parallel(&list, settings.jobs, |(seed, s)| {
-        let r = run_session(s, session_progress(&done, progress.clone()))
-            .map_err(|e| e.context(format!("seed {seed}, {}", s.controller_label())))?;
-        let info = RunInfo {
-            scenario: s.name.clone(),
-            controller: s.controller_label().into(),
-            prediction: s.prediction_label(),
-            cycle_dt: s.prediction.dt,
-            wall_time: r.wall_time_s,
-            hover_score_start: settings.hover_score_start,
-        };
-        let stop = early_stop(&r, session_cycles(s, s.prediction.dt))
-            .map(|e| format!("{}: {e}", s.controller_label()));
-        anyhow::Ok((Summary::from_records(&r.records, &info), stop))
+        measure_session(
+            s,
+            settings.hover_score_start,
+            session_progress(&done, progress.clone()),
+        )
+        .map_err(|e| e.context(format!("seed {seed}, {}", s.controller_label())))
     });
-    let summaries = results.into_iter().collect::<anyhow::Result<Vec<_>>>()?;
-    let pilots: Vec<PilotHoverScores> = settings
+    let figures = results.into_iter().collect::<anyhow::Result<Vec<_>>>()?;
+    let pilots = settings
         .seeds
         .iter()
-        .zip(summaries.chunks(2))
-        .map(|(&seed, pair)| PilotHoverScores {
-            seed,
-            d_mpmca: pair[0].0.hover_score_d,
-            d_cwa: pair[1].0.hover_score_d,
-            j_y_mpmca: pair[0].0.cueing_cost_j_y,
-            j_y_cwa: pair[1].0.cueing_cost_j_y,
-            early_stops: pair.iter().filter_map(|p| p.1.clone()).collect(),
-        })
+        .zip(figures.chunks(2))
+        .map(|(&seed, pair)| PilotHoverScores::from_pair(seed, &pair[0], &pair[1]))
         .collect();
-    Ok(CwaReport {
-        duration_s: settings.duration,
-        hover_score_start_s: settings.hover_score_start,
-        mean_d_mpmca: mean_all(pilots.iter().map(|p| p.d_mpmca)),
-        mean_d_cwa: mean_all(pilots.iter().map(|p| p.d_cwa)),
-        mean_j_y_mpmca: mean(pilots.iter().map(|p| p.j_y_mpmca)),
-        mean_j_y_cwa: mean(pilots.iter().map(|p| p.j_y_cwa)),
+    Ok(CwaReport::assemble(
+        settings.duration,
+        settings.hover_score_start,
         pilots,
-    })
+    ))
+}
+
+impl PilotHoverScores {
+    /// The row of pilot `seed` from its MPMCA and its CWA session.
+    pub fn from_pair(seed: u64, mpmca: &SessionFigures, cwa: &SessionFigures) -> Self {
+        PilotHoverScores {
+            seed,
+            d_mpmca: mpmca.hover_score_d,
+            d_cwa: cwa.hover_score_d,
+            j_y_mpmca: mpmca.j_y,
+            j_y_cwa: cwa.j_y,
+            early_stops: [mpmca, cwa]
+                .iter()
+                .filter_map(|f| {
+                    f.early_stop
+                        .as_ref()
+                        .map(|e| format!("{}: {e}", f.controller))
+                })
+                .collect(),
+        }
+    }
 }
 
 impl CwaReport {
+    /// The report of `pilots` (means over them, in their order).
+    pub fn assemble(
+        duration_s: f64,
+        hover_score_start_s: f64,
+        pilots: Vec<PilotHoverScores>,
+    ) -> CwaReport {
+        CwaReport {
+            duration_s,
+            hover_score_start_s,
+            mean_d_mpmca: mean_all(pilots.iter().map(|p| p.d_mpmca)),
+            mean_d_cwa: mean_all(pilots.iter().map(|p| p.d_cwa)),
+            mean_j_y_mpmca: mean(pilots.iter().map(|p| p.j_y_mpmca)),
+            mean_j_y_cwa: mean(pilots.iter().map(|p| p.j_y_cwa)),
+            pilots,
+        }
+    }
+
     /// CSV: `seed,d_mpmca,d_cwa,j_y_mpmca,j_y_cwa` (empty D when the run is too short).
     pub fn csv(&self) -> String {
         let o = |d: Option<f64>| d.map_or(String::new(), |d| format!("{d:.6e}"));

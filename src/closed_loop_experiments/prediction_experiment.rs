@@ -12,9 +12,14 @@ use serde::Serialize;
 use super::alpha_grid::experiment_alpha_grid;
 use super::hover_trials::hover_trial_path;
 use super::parallel_sessions::{run_parallel, SharedProgress};
-use crate::run_folder::{ChannelValues, RunInfo, Summary};
+use super::session_figures::{measure_session, SessionFigures};
+use crate::run_folder::ChannelValues;
 use crate::scenario::{PredictionMethod, Scenario};
-use crate::session::{run_session, session_cycles};
+use crate::session::session_cycles;
+
+/// Start of the hover-score window of Experiment II's sessions, s (eq. (29); D is not part of
+/// its report).
+pub const PREDICTION_HOVER_SCORE_START_S: f64 = 5.0;
 use crate::vehicle::VehicleSource;
 
 /// A predictor of Experiment II.
@@ -36,6 +41,17 @@ impl Predictor {
         match self {
             Predictor::Pmp => "pmp".into(),
             Predictor::Edp { alpha } => format!("edp α={alpha:.4}"),
+        }
+    }
+
+    /// The predictor `scenario` runs, `None` for the preview (not one of Experiment II's).
+    pub fn of_scenario(scenario: &Scenario) -> Option<Predictor> {
+        match scenario.prediction.method {
+            PredictionMethod::Pmp => Some(Predictor::Pmp),
+            PredictionMethod::Edp => Some(Predictor::Edp {
+                alpha: scenario.prediction.edp.alpha,
+            }),
+            PredictionMethod::Preview => None,
         }
     }
 
@@ -202,67 +218,21 @@ pub fn run_prediction_experiment(
     let done = Arc::new(AtomicU64::new(0));
     let results = run_parallel(&jobs_list, settings.jobs, |(trial, predictor, s)| {
         let cb = session_progress(&done, progress.clone());
-        let r = run_session(s, cb)
+        let f = measure_session(s, PREDICTION_HOVER_SCORE_START_S, cb)
             .map_err(|e| e.context(format!("trial {trial}, {}", predictor.label())))?;
-        let info = RunInfo {
-            scenario: s.name.clone(),
-            controller: s.controller_label().into(),
-            prediction: s.prediction_label(),
-            cycle_dt: s.prediction.dt,
-            wall_time: r.wall_time_s,
-            hover_score_start: 5.0,
-        };
-        let sum = Summary::from_records(&r.records, &info);
-        anyhow::Ok(TrialResult {
-            trial: *trial,
-            predictor: *predictor,
-            j_y: sum.cueing_cost_j_y,
-            e: sum.normalized_error,
-            wall_time_s: r.wall_time_s,
-            cycles: r.records.len(),
-            early_stop: early_stop(&r, session_cycles(s, s.prediction.dt)),
-        })
+        anyhow::Ok(TrialResult::from_figures(*trial, *predictor, &f))
     });
     let sessions = results.into_iter().collect::<anyhow::Result<Vec<_>>>()?;
-    let means = aggregate(&sessions, &settings.predictors);
-    let pmp = means
-        .iter()
-        .find(|m| m.predictor == Predictor::Pmp)
-        .map(|m| m.j_y);
-    let edp: Vec<(f64, f64)> = means
-        .iter()
-        .filter_map(|m| match m.predictor {
-            Predictor::Edp { alpha } => Some((alpha, m.j_y)),
-            Predictor::Pmp => None,
-        })
-        .collect();
-    let mut report = PredictionReport {
-        duration_s: settings.duration,
-        trials: settings.trials.clone(),
+    Ok(PredictionReport::assemble(
+        settings.duration,
+        settings.trials.clone(),
+        &settings.predictors,
         sessions,
-        means,
-        pmp_below_every_edp: None,
-        best_edp: edp.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1)),
-    };
-    if let (Some(p), false, 0) = (pmp, edp.is_empty(), report.early_stops()) {
-        report.pmp_below_every_edp = Some(edp.iter().all(|(_, j)| p < *j));
-    }
-    Ok(report)
-}
-
-/// The plant's stop event, if the session recorded fewer than `expected` cycles.
-pub(super) fn early_stop(r: &crate::session::SessionResult, expected: u64) -> Option<String> {
-    ((r.records.len() as u64) < expected).then(|| {
-        format!(
-            "{} of {expected} cycles; plant stop {:?}",
-            r.records.len(),
-            r.plant_summary.stop
-        )
-    })
+    ))
 }
 
 /// A session's progress callback that adds its cycles to the shared count.
-pub(super) fn session_progress(
+pub fn session_progress(
     done: &Arc<AtomicU64>,
     progress: Option<SharedProgress>,
 ) -> Option<crate::session::Progress> {
@@ -284,7 +254,56 @@ pub fn cycles_per_session(duration: f64) -> u64 {
     session_cycles(&s2, s.prediction.dt)
 }
 
+impl TrialResult {
+    /// The row of `trial` with `predictor` from its session's figures.
+    pub fn from_figures(trial: u32, predictor: Predictor, f: &SessionFigures) -> TrialResult {
+        TrialResult {
+            trial,
+            predictor,
+            j_y: f.j_y,
+            e: f.e.into(),
+            wall_time_s: f.wall_time_s,
+            cycles: f.cycles,
+            early_stop: f.early_stop.clone(),
+        }
+    }
+}
+
 impl PredictionReport {
+    /// The report of `sessions` (in trial-major order), averaged per predictor in the order of
+    /// `predictors` ([`aggregate`]); `trials` are the trials planned.
+    pub fn assemble(
+        duration_s: f64,
+        trials: Vec<u32>,
+        predictors: &[Predictor],
+        sessions: Vec<TrialResult>,
+    ) -> PredictionReport {
+        let means = aggregate(&sessions, predictors);
+        let pmp = means
+            .iter()
+            .find(|m| m.predictor == Predictor::Pmp)
+            .map(|m| m.j_y);
+        let edp: Vec<(f64, f64)> = means
+            .iter()
+            .filter_map(|m| match m.predictor {
+                Predictor::Edp { alpha } => Some((alpha, m.j_y)),
+                Predictor::Pmp => None,
+            })
+            .collect();
+        let mut report = PredictionReport {
+            duration_s,
+            trials,
+            sessions,
+            means,
+            pmp_below_every_edp: None,
+            best_edp: edp.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1)),
+        };
+        if let (Some(p), false, 0) = (pmp, edp.is_empty(), report.early_stops()) {
+            report.pmp_below_every_edp = Some(edp.iter().all(|(_, j)| p < *j));
+        }
+        report
+    }
+
     /// Sessions that ended before their duration (a plant stop).
     pub fn early_stops(&self) -> usize {
         self.sessions
