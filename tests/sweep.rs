@@ -67,8 +67,15 @@ fn committed_sweeps_plan_the_experiment_commands_sessions() {
     let s13 = a.scenario(&a.manifest.point[13]).unwrap();
     assert_eq!(Predictor::of_scenario(&s13), Some(Predictor::Pmp));
     let s14 = a.scenario(&a.manifest.point[14]).unwrap();
-    assert_eq!(Predictor::of_scenario(&s14), Some(Predictor::Edp { alpha: 0.1 }));
-    assert!(s14.vehicle.recorded.file.ends_with("fixtures/pilot/hover_trial_2.csv"));
+    assert_eq!(
+        Predictor::of_scenario(&s14),
+        Some(Predictor::Edp { alpha: 0.1 })
+    );
+    assert!(s14
+        .vehicle
+        .recorded
+        .file
+        .ends_with("fixtures/pilot/hover_trial_2.csv"));
     assert!(Path::new(&s14.vehicle.recorded.file).is_absolute());
 
     let file_spec =
@@ -121,11 +128,18 @@ fn prediction_sweep_in_any_order_with_a_killed_point_equals_the_in_process_exper
     let want = run_prediction_experiment(&settings, None).unwrap();
 
     let dir = temp("prediction");
-    let plan = write_plan(&prediction_sweep(&[1, 2], &trials_dir, 0.6, &predictors), &dir).unwrap();
+    let plan = write_plan(
+        &prediction_sweep(&[1, 2], &trials_dir, 0.6, &predictors),
+        &dir,
+    )
+    .unwrap();
     assert_eq!(plan.len(), 4);
     // Jobs finish in any order: run the points last first.
     for i in (0..4).rev() {
-        assert!(matches!(run_point(&plan, i, None).unwrap(), PointOutcome::Ran(_)));
+        assert!(matches!(
+            run_point(&plan, i, None).unwrap(),
+            PointOutcome::Ran(_)
+        ));
     }
     let out = merge(&plan, &dir.join("report")).unwrap();
     assert_eq!(out.complete, 4);
@@ -138,7 +152,12 @@ fn prediction_sweep_in_any_order_with_a_killed_point_equals_the_in_process_exper
     // The means CSV has no wall time: equal byte for byte.
     let means = read(dir.join("report/prediction_means.csv"));
     assert_eq!(means, want.means_csv());
-    assert!(std::fs::metadata(dir.join("report/fig18_jy_vs_alpha.png")).unwrap().len() > 1000);
+    assert!(
+        std::fs::metadata(dir.join("report/fig18_jy_vs_alpha.png"))
+            .unwrap()
+            .len()
+            > 1000
+    );
 
     // A point killed mid-run leaves only its temporary folder: it is missing, not complete.
     let p1 = &plan.manifest.point[1];
@@ -158,10 +177,19 @@ fn prediction_sweep_in_any_order_with_a_killed_point_equals_the_in_process_exper
     let s = run_all(&plan, 2, None);
     assert_eq!((s.ran, s.skipped, s.failed.len()), (1, 3, 0));
     merge(&plan, &dir.join("report")).unwrap();
-    assert_eq!(read(dir.join("report/prediction_means.csv")), want.means_csv());
+    assert_eq!(
+        read(dir.join("report/prediction_means.csv")),
+        want.means_csv()
+    );
     // A complete point is skipped.
-    assert_eq!(run_point(&plan, 0, None).unwrap(), PointOutcome::AlreadyComplete);
-    assert!(run_point(&plan, 4, None).unwrap_err().to_string().contains("0..=3"));
+    assert_eq!(
+        run_point(&plan, 0, None).unwrap(),
+        PointOutcome::AlreadyComplete
+    );
+    assert!(run_point(&plan, 4, None)
+        .unwrap_err()
+        .to_string()
+        .contains("0..=3"));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -235,10 +263,19 @@ fn cli_runs_the_array_task_of_slurm_array_task_id_and_merges_a_points_report() {
         .output()
         .unwrap();
     assert!(!o.status.success());
-    assert_eq!(read(sweep_dir.join("report/missing.txt")), "0 0000 (seed=4)\n");
+    assert_eq!(
+        read(sweep_dir.join("report/missing.txt")),
+        "0 0000 (seed=4)\n"
+    );
     let csv = read(sweep_dir.join("report/points.csv"));
     assert_eq!(csv.lines().count(), 2, "{csv}");
-    assert!(csv.lines().nth(1).unwrap().starts_with("1,7,seeds-0001,mpmca,pmp,"), "{csv}");
+    assert!(
+        csv.lines()
+            .nth(1)
+            .unwrap()
+            .starts_with("1,7,seeds-0001,mpmca,pmp,"),
+        "{csv}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -82,8 +82,15 @@ fn logs(dir: &Path) -> String {
     if let Ok(rd) = std::fs::read_dir(dir.join("slurm")) {
         let mut files: Vec<PathBuf> = rd.filter_map(|e| e.ok().map(|e| e.path())).collect();
         files.sort();
-        for f in files.iter().filter(|f| f.extension().is_some_and(|e| e == "out")) {
-            s += &format!("--- {}\n{}\n", f.display(), std::fs::read_to_string(f).unwrap_or_default());
+        for f in files
+            .iter()
+            .filter(|f| f.extension().is_some_and(|e| e == "out"))
+        {
+            s += &format!(
+                "--- {}\n{}\n",
+                f.display(),
+                std::fs::read_to_string(f).unwrap_or_default()
+            );
         }
     }
     s
@@ -110,19 +117,30 @@ fn a_sweep_through_sbatch_merges_to_the_local_runs_report() {
     let local = dir.join("local");
     for d in [&cluster, &local] {
         let out = run(
-            &["sweep", "plan", spec.to_str().unwrap(), "--out", d.to_str().unwrap()],
+            &[
+                "sweep",
+                "plan",
+                spec.to_str().unwrap(),
+                "--out",
+                d.to_str().unwrap(),
+            ],
             None,
         );
         assert!(out.contains("4 point(s)"), "{out}");
     }
 
-    let submitted = run(&["sweep", "slurm", "--submit", "--limit", "2", "--time", "10"], Some(&cluster));
+    let submitted = run(
+        &["sweep", "slurm", "--submit", "--limit", "2", "--time", "10"],
+        Some(&cluster),
+    );
     let jobs: toml::Table =
-        toml::from_str(&std::fs::read_to_string(cluster.join("slurm/jobs.toml")).unwrap())
-            .unwrap();
+        toml::from_str(&std::fs::read_to_string(cluster.join("slurm/jobs.toml")).unwrap()).unwrap();
     let array = jobs["array"].as_str().unwrap().to_string();
     let merge = jobs["merge"].as_str().unwrap().to_string();
-    assert!(submitted.contains(&array) && submitted.contains(&merge), "{submitted}");
+    assert!(
+        submitted.contains(&array) && submitted.contains(&merge),
+        "{submitted}"
+    );
     let script = std::fs::read_to_string(cluster.join("slurm/run.sbatch")).unwrap();
     assert!(script.contains("#SBATCH --array=0-3%2"), "{script}");
 

@@ -4,8 +4,8 @@ use std::path::{Path, PathBuf};
 
 use cuebench::closed_loop_experiments::cycles_per_session;
 use cuebench::sweep::{
-    check_layout, merge, run_all, run_point, submit, write_plan, write_scripts, MergeOutcome,
-    Plan, PointOutcome, SlurmSettings, SweepSpec,
+    check_layout, merge, run_all, run_point, submit, write_plan, write_scripts, MergeOutcome, Plan,
+    PointOutcome, SlurmSettings, SweepSpec,
 };
 
 use super::progress::CycleProgress;
@@ -119,7 +119,9 @@ fn plan(a: PlanArgs) -> anyhow::Result<()> {
 /// The index of this array task.
 fn slurm_index() -> anyhow::Result<usize> {
     let v = std::env::var("SLURM_ARRAY_TASK_ID").map_err(|_| {
-        anyhow::anyhow!("give --index I or --all (SLURM_ARRAY_TASK_ID is not set: not an array task)")
+        anyhow::anyhow!(
+            "give --index I or --all (SLURM_ARRAY_TASK_ID is not set: not an array task)"
+        )
     })?;
     v.trim()
         .parse()
@@ -151,7 +153,8 @@ fn run_points(a: RunArgs) -> anyhow::Result<()> {
             f.cycles,
             f.expected_cycles,
             started.elapsed().as_secs_f64(),
-            f.early_stop.map_or(String::new(), |e| format!(" (ended early: {e})"))
+            f.early_stop
+                .map_or(String::new(), |e| format!(" (ended early: {e})"))
         ),
         PointOutcome::AlreadyComplete => println!("point {index}: complete already, skipped"),
     }
@@ -182,7 +185,11 @@ pub(super) fn run_all_with_bar(plan: &Plan, jobs: usize) -> anyhow::Result<()> {
         eprintln!("{} point(s) were complete already and skipped", s.skipped);
     }
     if !s.failed.is_empty() {
-        let list: Vec<String> = s.failed.iter().map(|(i, e)| format!("point {i}: {e}")).collect();
+        let list: Vec<String> = s
+            .failed
+            .iter()
+            .map(|(i, e)| format!("point {i}: {e}"))
+            .collect();
         anyhow::bail!("{} point(s) failed:\n{}", s.failed.len(), list.join("\n"));
     }
     Ok(())
@@ -214,7 +221,11 @@ fn merge_cmd(a: MergeArgs) -> anyhow::Result<()> {
         out.display()
     );
     if a.require_complete && !o.missing.is_empty() {
-        anyhow::bail!("{} point(s) missing (see {}/missing.txt)", o.missing.len(), out.display());
+        anyhow::bail!(
+            "{} point(s) missing (see {}/missing.txt)",
+            o.missing.len(),
+            out.display()
+        );
     }
     Ok(())
 }
@@ -240,7 +251,10 @@ fn slurm(a: SlurmArgs) -> anyhow::Result<()> {
     println!("merge job script: {}", merge_script.display());
     if a.submit {
         let (array, merge_id) = submit(&plan, &run, &merge_script)?;
-        println!("submitted array job {array} ({} task(s)), merge job {merge_id}", plan.len());
+        println!(
+            "submitted array job {array} ({} task(s)), merge job {merge_id}",
+            plan.len()
+        );
     } else {
         println!(
             "submit: cuebench sweep slurm {} --submit (or sbatch the array, then the merge \

@@ -13,11 +13,11 @@ pub use alpha_grid::{experiment_alpha_grid, log_spaced, ALPHA_COUNT, ALPHA_MAX, 
 pub use cwa_experiment::{run_cwa_experiment, CwaExperimentSettings, CwaReport, PilotHoverScores};
 pub use hover_trials::{hover_trial_csv, hover_trial_path, TRIAL_DURATION_S};
 pub use parallel_sessions::{run_parallel, SharedProgress};
+/// A session's progress callback adding its cycles to a count shared by parallel sessions.
+pub use prediction_experiment::session_progress as shared_session_progress;
 pub use prediction_experiment::{
     aggregate, cycles_per_session, prediction_scenario, run_prediction_experiment,
     PredictionExperimentSettings, PredictionReport, Predictor, PredictorMean, TrialResult,
     PREDICTION_HOVER_SCORE_START_S,
 };
-/// A session's progress callback adding its cycles to a count shared by parallel sessions.
-pub use prediction_experiment::session_progress as shared_session_progress;
 pub use session_figures::{figures_of, measure_session, SessionFigures};

@@ -31,8 +31,13 @@ pub fn prediction_sweep(
         values: trials
             .iter()
             .map(|&t| {
-                let file = hover_trial_path(trials_dir, t).to_string_lossy().into_owned();
-                value(i64::from(t).into(), &[("vehicle.recorded.file", file.into())])
+                let file = hover_trial_path(trials_dir, t)
+                    .to_string_lossy()
+                    .into_owned();
+                value(
+                    i64::from(t).into(),
+                    &[("vehicle.recorded.file", file.into())],
+                )
             })
             .collect(),
     };

@@ -24,4 +24,6 @@ pub use sweep_plan::{
     coords_text, point_id, point_scenarios, write_plan, Manifest, ManifestPoint, Plan,
     MANIFEST_FILE,
 };
-pub use sweep_spec::{display, Axis, AxisValue, LogSpaced, PointSpec, ReportKind, SweepSpec, MAX_POINTS};
+pub use sweep_spec::{
+    display, Axis, AxisValue, LogSpaced, PointSpec, ReportKind, SweepSpec, MAX_POINTS,
+};

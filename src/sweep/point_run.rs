@@ -48,7 +48,14 @@ pub fn run_point(
             .duration_since(std::time::UNIX_EPOCH)
             .map_or(0, |d| d.as_nanos())
     ));
-    let written = write_result_dir(&tmp, p, &figures, &summary.to_json(), &scenario.merged_toml());
+    let written = write_result_dir(
+        &tmp,
+        &plan.manifest.axes,
+        p,
+        &figures,
+        &summary.to_json(),
+        &scenario.merged_toml(),
+    );
     if let Err(e) = written {
         let _ = std::fs::remove_dir_all(&tmp);
         return Err(e);
@@ -73,6 +80,7 @@ pub fn run_point(
 
 fn write_result_dir(
     dir: &Path,
+    axes: &[String],
     p: &ManifestPoint,
     figures: &SessionFigures,
     summary_json: &str,
@@ -82,7 +90,7 @@ fn write_result_dir(
     let result = format!(
         "# Sweep point {} ({}); written by `cuebench sweep run`.\n{}",
         p.index,
-        super::sweep_plan::coords_text(&p.coords),
+        super::sweep_plan::coords_text(axes, &p.coords),
         toml::to_string(figures)?
     );
     for (name, text) in [

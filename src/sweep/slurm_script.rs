@@ -55,7 +55,10 @@ impl SlurmSettings {
                 && self.mem.len() - digits.len() <= 1
         };
         if !mem_ok {
-            return Err(format!("--mem `{}`: expected a number with K, M, G or T", self.mem));
+            return Err(format!(
+                "--mem `{}`: expected a number with K, M, G or T",
+                self.mem
+            ));
         }
         if self.time.is_empty()
             || !self
@@ -63,12 +66,20 @@ impl SlurmSettings {
                 .chars()
                 .all(|c| c.is_ascii_digit() || c == ':' || c == '-')
         {
-            return Err(format!("--time `{}`: expected [D-]HH:MM:SS or minutes", self.time));
+            return Err(format!(
+                "--time `{}`: expected [D-]HH:MM:SS or minutes",
+                self.time
+            ));
         }
         if let Some(p) = &self.partition {
-            if p.is_empty() || !p.chars().all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+            if p.is_empty()
+                || !p
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
             {
-                return Err(format!("--partition `{p}`: letters, digits, '-', '_', '.' only"));
+                return Err(format!(
+                    "--partition `{p}`: letters, digits, '-', '_', '.' only"
+                ));
             }
         }
         Ok(())
@@ -139,21 +150,33 @@ pub fn write_scripts(plan: &Plan, s: &SlurmSettings) -> anyhow::Result<(PathBuf,
         );
     }
     let dir = plan.dir.join("slurm");
-    std::fs::create_dir_all(&dir).map_err(|e| anyhow::anyhow!("creating {}: {e}", dir.display()))?;
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| anyhow::anyhow!("creating {}: {e}", dir.display()))?;
     let run = dir.join("run.sbatch");
     let merge = dir.join("merge.sbatch");
-    for (path, text) in [(&run, array_script(plan, s)), (&merge, merge_script(plan, s))] {
-        std::fs::write(path, text).map_err(|e| anyhow::anyhow!("writing {}: {e}", path.display()))?;
+    for (path, text) in [
+        (&run, array_script(plan, s)),
+        (&merge, merge_script(plan, s)),
+    ] {
+        std::fs::write(path, text)
+            .map_err(|e| anyhow::anyhow!("writing {}: {e}", path.display()))?;
     }
     Ok((run, merge))
 }
 
 /// The job id from `sbatch --parsable` output (`123` or `123;cluster`).
 pub fn parse_job_id(stdout: &str) -> anyhow::Result<String> {
-    let line = stdout.lines().map(str::trim).find(|l| !l.is_empty()).unwrap_or("");
+    let line = stdout
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty())
+        .unwrap_or("");
     let id = line.split(';').next().unwrap_or("");
     if id.is_empty() || !id.chars().all(|c| c.is_ascii_digit()) {
-        anyhow::bail!("sbatch --parsable printed `{}`, not a job id", stdout.trim());
+        anyhow::bail!(
+            "sbatch --parsable printed `{}`, not a job id",
+            stdout.trim()
+        );
     }
     Ok(id.to_string())
 }
@@ -184,8 +207,11 @@ pub fn submit(plan: &Plan, run: &Path, merge: &Path) -> anyhow::Result<(String, 
     let merge_id = sbatch(&[format!("--dependency=afterany:{array}")], merge)
         .map_err(|e| e.context(format!("the array job {array} was submitted")))?;
     let jobs = plan.dir.join("slurm").join("jobs.toml");
-    std::fs::write(&jobs, format!("array = \"{array}\"\nmerge = \"{merge_id}\"\n"))
-        .map_err(|e| anyhow::anyhow!("writing {}: {e}", jobs.display()))?;
+    std::fs::write(
+        &jobs,
+        format!("array = \"{array}\"\nmerge = \"{merge_id}\"\n"),
+    )
+    .map_err(|e| anyhow::anyhow!("writing {}: {e}", jobs.display()))?;
     Ok((array, merge_id))
 }
 

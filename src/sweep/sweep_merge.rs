@@ -209,7 +209,11 @@ pub fn merge(plan: &Plan, out: &Path) -> anyhow::Result<MergeOutcome> {
         .map(|e| {
             (
                 e.point.index,
-                format!("{} ({})", e.point.id, coords_text(&e.point.coords)),
+                format!(
+                    "{} ({})",
+                    e.point.id,
+                    coords_text(&plan.manifest.axes, &e.point.coords)
+                ),
             )
         })
         .collect();
@@ -313,7 +317,8 @@ fn points_csv(axes: &[String], rows: &[PointRow]) -> String {
             f.controller,
             f.prediction,
             f.j_y,
-            f.hover_score_d.map_or(String::new(), |d| format!("{d:.6e}")),
+            f.hover_score_d
+                .map_or(String::new(), |d| format!("{d:.6e}")),
             f.e.map(|x| format!("{x:.6e}")).join(","),
             f.cycles,
             f.expected_cycles,

@@ -136,6 +136,7 @@ pub fn point_scenarios(spec: &SweepSpec) -> anyhow::Result<Vec<(ManifestPoint, S
         base_layers.push((format!("{base} (sweep base)"), t));
     }
     let n = spec.point_count();
+    let axes: Vec<String> = spec.axes.iter().map(|a| a.name.clone()).collect();
     let mut out = Vec::with_capacity(n);
     for p in spec.points() {
         let id = point_id(p.index, n);
@@ -146,7 +147,12 @@ pub fn point_scenarios(spec: &SweepSpec) -> anyhow::Result<Vec<(ManifestPoint, S
             "name".into(),
             toml::Value::String(format!("{}-{id}", spec.name)),
         );
-        let label = format!("sweep `{}` point {} ({})", spec.name, p.index, coords_text(&p.coords));
+        let label = format!(
+            "sweep `{}` point {} ({})",
+            spec.name,
+            p.index,
+            coords_text(&axes, &p.coords)
+        );
         layers.push((label.clone(), overlay));
         let s = Scenario::from_layers(layers).map_err(|e| anyhow::anyhow!("{label}: {e}"))?;
         let mut table: toml::Table = toml::from_str(&s.merged_toml())
@@ -184,11 +190,14 @@ pub fn point_scenarios(spec: &SweepSpec) -> anyhow::Result<Vec<(ManifestPoint, S
     Ok(out)
 }
 
-/// `trial=1, predictor=0.1`.
-pub fn coords_text(coords: &toml::Table) -> String {
-    coords
-        .iter()
-        .map(|(k, v)| format!("{k}={}", super::sweep_spec::display(v)))
+/// `trial=1, predictor=0.1`: the coordinates in the order of `axes`.
+pub fn coords_text(axes: &[String], coords: &toml::Table) -> String {
+    axes.iter()
+        .filter_map(|k| {
+            coords
+                .get(k)
+                .map(|v| format!("{k}={}", super::sweep_spec::display(v)))
+        })
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -219,7 +228,9 @@ pub fn write_plan(spec: &SweepSpec, dir: &Path) -> anyhow::Result<Plan> {
         let same = std::fs::read_to_string(&manifest_file).ok().as_deref()
             == Some(manifest_text.as_str())
             && points.iter().all(|(p, text)| {
-                std::fs::read_to_string(plan.scenario_file(p)).ok().as_deref()
+                std::fs::read_to_string(plan.scenario_file(p))
+                    .ok()
+                    .as_deref()
                     == Some(text.as_str())
             });
         if same {

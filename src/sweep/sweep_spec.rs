@@ -218,10 +218,10 @@ impl SweepSpec {
             }
             let mut values = Vec::new();
             for (i, c) in cases.into_iter().enumerate() {
-                values.extend(
-                    case_values(c)
-                        .map_err(|e| anyhow::anyhow!("{file}: axis `{}`, case {i}: {e}", a.name))?,
-                );
+                values
+                    .extend(case_values(c).map_err(|e| {
+                        anyhow::anyhow!("{file}: axis `{}`, case {i}: {e}", a.name)
+                    })?);
             }
             axes.push(Axis {
                 name: a.name,
@@ -236,7 +236,8 @@ impl SweepSpec {
             set,
             axes,
         };
-        spec.validate().map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
+        spec.validate()
+            .map_err(|e| anyhow::anyhow!("{file}: {e}"))?;
         Ok(spec)
     }
 
@@ -264,7 +265,10 @@ impl SweepSpec {
         let mut n: usize = 1;
         for a in &self.axes {
             if !ok_name(&a.name) || !seen.insert(a.name.as_str()) {
-                return Err(format!("axis name `{}` is empty, invalid or repeated", a.name));
+                return Err(format!(
+                    "axis name `{}` is empty, invalid or repeated",
+                    a.name
+                ));
             }
             if a.values.is_empty() {
                 return Err(format!("axis `{}` has no values", a.name));
@@ -405,7 +409,10 @@ set = { "prediction.method" = "pmp" }
         assert_eq!(p.len(), 8);
         // Index 5 = trial 2 (5 / 4 = 1), predictor 1 (5 % 4): α = 1 (log-spaced middle).
         assert_eq!(p[5].coords["trial"].as_integer(), Some(2));
-        assert_eq!(p[5].coords["predictor"].as_float(), Some(log_spaced(3, 0.1, 10.0)[1]));
+        assert_eq!(
+            p[5].coords["predictor"].as_float(),
+            Some(log_spaced(3, 0.1, 10.0)[1])
+        );
         assert_eq!(
             p[5].overlay["vehicle"]["recorded"]["file"].as_str(),
             Some("dir/hover_trial_2.csv")
