@@ -3,6 +3,7 @@
 //! `sweep merge` to the byte. Without a reachable Slurm the test says so on stderr and passes,
 //! unless CI or CUEBENCH_REQUIRE_SLURM is set: then it fails.
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -105,7 +106,11 @@ fn a_sweep_through_sbatch_merges_to_the_local_runs_report() {
                  {why}; start it with .ci/slurm-up"
             );
         }
-        eprintln!("SKIPPED: no Slurm ({why}); .ci/slurm-up starts a one-node cluster");
+        // Straight to the stderr handle: the harness captures eprintln! of a passing test.
+        let _ = writeln!(
+            std::io::stderr(),
+            "sweep_slurm: SKIPPED, no Slurm ({why}); .ci/slurm-up starts a one-node cluster"
+        );
         return;
     }
     let dir = std::env::temp_dir().join(format!("cuebench-sweep-slurm-{}", std::process::id()));
