@@ -107,11 +107,11 @@ fn plan(a: PlanArgs) -> anyhow::Result<()> {
     let plan = write_plan(&spec, &a.out)?;
     check_layout(&plan)?;
     println!(
-        "sweep `{}`: {} point(s) planned in {} (report: {:?})",
+        "sweep `{}`: {} point(s) planned in {} (report: {})",
         plan.manifest.name,
         plan.len(),
         plan.dir.display(),
-        plan.manifest.report
+        plan.manifest.report.as_str()
     );
     Ok(())
 }

@@ -85,9 +85,9 @@ fn same_duration(plan: &Plan, entries: &[Entry]) -> anyhow::Result<f64> {
     let d = entries.first().map_or(0.0, |e| e.scenario.duration);
     if let Some(e) = entries.iter().find(|e| e.scenario.duration != d) {
         anyhow::bail!(
-            "{}: report `{:?}` needs one duration; point {} has {} s, point 0 {d} s",
+            "{}: report `{}` needs one duration; point {} has {} s, point 0 {d} s",
             plan.dir.display(),
-            plan.manifest.report,
+            plan.manifest.report.as_str(),
             e.point.index,
             e.scenario.duration
         );

@@ -55,6 +55,17 @@ pub enum ReportKind {
     Points,
 }
 
+impl ReportKind {
+    /// The name in a sweep file (`report = "…"`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ReportKind::Prediction => "prediction",
+            ReportKind::Cwa => "cwa",
+            ReportKind::Points => "points",
+        }
+    }
+}
+
 /// One value of an axis: its coordinate and the keys it sets (a nested overlay table).
 #[derive(Debug, Clone, PartialEq)]
 pub struct AxisValue {
