@@ -18,3 +18,4 @@ pub mod node_vehicle;
 mod progress;
 pub mod regress;
 pub mod run;
+pub mod sweep;

@@ -9,6 +9,7 @@ mod hover_trials;
 mod oscillation_experiment;
 mod parallel_sessions;
 mod prediction_experiment;
+mod session_figures;
 
 pub use alpha_grid::{experiment_alpha_grid, log_spaced, ALPHA_COUNT, ALPHA_MAX, ALPHA_MIN};
 pub use cwa_experiment::{run_cwa_experiment, CwaExperimentSettings, CwaReport, PilotHoverScores};
@@ -18,7 +19,11 @@ pub use oscillation_experiment::{
     OscillationSettings, Verdict,
 };
 pub use parallel_sessions::{run_parallel, SharedProgress};
+/// A session's progress callback adding its cycles to a count shared by parallel sessions.
+pub use prediction_experiment::session_progress as shared_session_progress;
 pub use prediction_experiment::{
     aggregate, cycles_per_session, prediction_scenario, run_prediction_experiment,
     PredictionExperimentSettings, PredictionReport, Predictor, PredictorMean, TrialResult,
+    PREDICTION_HOVER_SCORE_START_S,
 };
+pub use session_figures::{figures_of, measure_session, SessionFigures};
