@@ -10,10 +10,11 @@ use std::time::{Duration, Instant};
 use anyhow::Context;
 use controller::washout::Cwa;
 use controller::{MpcConfig, Mpmca, QpSolver};
+use hil::preallocation::preallocation;
 use hil::rsi::{ClientSettings, ServerSettings};
 use hil::runtime::{
-    MpmcaNode, MpmcaNodeSettings, Pacing, PlantNode, PlantNodeSettings, PlantReport, ReferenceLink,
-    ReferenceMode, VehicleNode, VehicleNodeSettings,
+    MpmcaEnd, MpmcaNode, MpmcaNodeSettings, Pacing, PlantNode, PlantNodeSettings, PlantReport,
+    ReferenceLink, ReferenceMode, VehicleNode, VehicleNodeSettings,
 };
 use models::cms::{AxisVector, Cms, N_AXES};
 use plant::{CycleReport, Plant, PlantConfig, RunSummary};
@@ -81,6 +82,8 @@ pub struct SessionResult {
     pub wall_time_s: f64,
     /// Cycles by which `measured` was shifted.
     pub measurement_lag_cycles: usize,
+    /// Why the MPMCA node ended (a dead vehicle ends the session early, after a washout).
+    pub mpmca_end: MpmcaEnd,
 }
 
 /// Progress callback: called with the number of cycles done.
@@ -170,8 +173,9 @@ pub fn run_session(
     let start = server.plant().position();
     let mut source = build_vehicle_source(scenario, dt, cycles)?;
 
-    let records: Arc<Mutex<Vec<CycleRecord>>> =
-        Arc::new(Mutex::new(Vec::with_capacity(cycles as usize + 1)));
+    let records: Arc<Mutex<Vec<CycleRecord>>> = Arc::new(Mutex::new(Vec::with_capacity(
+        preallocation(cycles.saturating_add(1)),
+    )));
     let sink_records = Arc::clone(&records);
     let sink: crate::nodes::cueing_client::RecordSink = Box::new(move |r: &CycleRecord| {
         if let Ok(mut v) = sink_records.lock() {
@@ -187,8 +191,10 @@ pub fn run_session(
     let plant_node = PlantNode::bind(plant_node_settings(loopback, dt, cycles, realtime))
         .context("binding the plant node")?;
     let plant_addr = plant_node.local_addr()?;
-    let mpmca_node = MpmcaNode::bind(mpmca_node_settings(
-        loopback, plant_addr, loopback, realtime,
+    let mpmca_node = MpmcaNode::bind(with_vehicle_liveness(
+        mpmca_node_settings(loopback, plant_addr, loopback, realtime),
+        scenario,
+        dt,
     ))
     .context("binding the MPMCA node")?;
     let reference_addr = mpmca_node
@@ -217,7 +223,7 @@ pub fn run_session(
     let (vehicle_report, source) =
         vehicle_out.map_err(|_| anyhow::anyhow!("the vehicle node panicked"))?;
     vehicle_report.context("vehicle node")?;
-    mpmca_out.context("MPMCA node")?;
+    let mpmca_end = mpmca_out.context("MPMCA node")?.end;
     drop(client);
 
     let mut records = Arc::try_unwrap(records)
@@ -240,6 +246,7 @@ pub fn run_session(
         plant_node: plant_report,
         wall_time_s,
         measurement_lag_cycles: lag,
+        mpmca_end,
     })
 }
 
@@ -353,6 +360,22 @@ pub fn mpmca_node_settings(
         }),
         ..MpmcaNodeSettings::default()
     }
+}
+
+/// `settings` with the vehicle liveness of `scenario`'s `[clock]` (silence in real time, wait
+/// in lockstep, washout; `dt` the control cycle, s).
+pub fn with_vehicle_liveness(
+    mut settings: MpmcaNodeSettings,
+    scenario: &Scenario,
+    dt: f64,
+) -> MpmcaNodeSettings {
+    if let Some(link) = settings.reference.as_mut() {
+        let c = &scenario.clock;
+        link.vehicle_silence = Duration::from_secs_f64(c.vehicle_silence);
+        link.wait_timeout = Duration::from_secs_f64(c.vehicle_wait);
+        link.washout_cycles = (c.washout / dt).round() as u64;
+    }
+    settings
 }
 
 /// Vehicle node settings: sends to the MPMCA's reference socket `mpmca`.

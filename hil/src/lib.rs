@@ -11,6 +11,7 @@
 
 pub mod clock;
 pub mod net;
+pub mod preallocation;
 pub mod recorder;
 pub mod reference;
 pub mod rsi;

@@ -123,3 +123,69 @@ fn pull_is_retried_until_answered_and_covers_the_requested_time() {
     let events: Vec<_> = std::iter::from_fn(|| rx.poll_event()).collect();
     assert_eq!(events.last(), Some(&ReceiverEvent::ReferenceLost));
 }
+
+/// One encoded frame of `tx` for vehicle time `t`.
+fn frame(tx: &mut ReferenceSender, now: Duration, t: f64) -> Vec<u8> {
+    tx.send(now, &reference_at(t)).unwrap();
+    tx.poll_transmit().unwrap().payload.to_vec()
+}
+
+#[test]
+fn issue_21_far_future_time_and_wrapped_sequence_cannot_wedge_the_receiver() {
+    use hil::sim::receiver_check::crafted_reference;
+    let mut tx = ReferenceSender::new(MPMCA);
+    let mut rx = ReferenceReceiver::new(ReceiverSettings::default());
+    // Push at 12 ms: frames 1..=10 at t = 0, 0.012, ...
+    for k in 0..10u64 {
+        let b = frame(&mut tx, ms(12 * k), 0.012 * k as f64);
+        rx.handle_datagram(ms(12 * k), VEHICLE, &b);
+    }
+    assert_eq!(rx.latest().unwrap().sequence, 10);
+    // A valid frame, newer sequence, time t + 1000 s: refused (more than max_lead = 0.25 s
+    // ahead of the session clock, 0.108 s + 0.25 s).
+    let far = crafted_reference(11, 0.108 + 1000.0, 0.012, 3, 0.0);
+    rx.handle_datagram(ms(109), VEHICLE, &far);
+    assert_eq!(rx.latest().unwrap().sequence, 10);
+    assert_eq!(rx.stats().inconsistent_time, 1);
+    // u64::MAX: 11 behind 10 modulo 2^64, stale; it does not make later frames stale.
+    let wrapped = crafted_reference(u64::MAX, 0.110, 0.012, 3, 0.0);
+    rx.handle_datagram(ms(110), VEHICLE, &wrapped);
+    assert_eq!(rx.stats().stale, 1);
+    // The genuine stream goes on: sequence 11 at t = 0.120 is taken.
+    let b = frame(&mut tx, ms(120), 0.120);
+    rx.handle_datagram(ms(120), VEHICLE, &b);
+    assert_eq!(
+        (rx.latest().unwrap().sequence, rx.latest().unwrap().time),
+        (11, 0.120)
+    );
+    // dt = 1e300 and 1e-300 are refused by the codec (range [1e-4, 1] s), time 1e300 too.
+    let before = rx.decode_errors().total();
+    for (dt, t) in [(1e300, 0.13), (1e-300, 0.13), (0.012, 1e300)] {
+        rx.handle_datagram(ms(130), VEHICLE, &crafted_reference(12, t, dt, 3, 0.0));
+    }
+    assert_eq!(rx.decode_errors().total(), before + 3);
+    assert_eq!(rx.stats().accepted, 11);
+}
+
+#[test]
+fn a_sequence_jump_is_refused_then_resynchronised_after_500_ms() {
+    use hil::sim::receiver_check::crafted_reference;
+    let mut rx = ReferenceReceiver::new(ReceiverSettings::default());
+    rx.handle_datagram(ms(0), VEHICLE, &crafted_reference(1, 0.0, 0.012, 3, 0.0));
+    // The vehicle's numbering jumps by 10^6 (> the 1024 window): refused while the last
+    // accepted frame is younger than 500 ms ...
+    for k in 1..=41u64 {
+        let b = crafted_reference(1_000_000 + k, 0.012 * k as f64, 0.012, 3, 0.0);
+        rx.handle_datagram(ms(12 * k), VEHICLE, &b);
+    }
+    assert_eq!(rx.stats().sequence_jumps, 41);
+    assert_eq!(rx.latest().unwrap().sequence, 1);
+    // ... and taken at 504 ms (≥ 500 ms since the last), then in order again.
+    let b = crafted_reference(1_000_042, 0.504, 0.012, 3, 0.0);
+    rx.handle_datagram(ms(504), VEHICLE, &b);
+    assert_eq!(rx.stats().resyncs, 1);
+    let b = crafted_reference(1_000_043, 0.516, 0.012, 3, 0.0);
+    rx.handle_datagram(ms(516), VEHICLE, &b);
+    assert_eq!(rx.latest().unwrap().sequence, 1_000_043);
+    assert_eq!(rx.stats().accepted, 3);
+}

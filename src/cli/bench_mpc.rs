@@ -217,9 +217,9 @@ struct Summary {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    if args.cycles == 0 {
-        anyhow::bail!("--cycles must be at least 1");
-    }
+    // The series buffers hold one value per cycle: at most a 24 h session of 12 ms cycles.
+    cuebench::scenario::limits::check_cycles(args.cycles as u64, 0.012)
+        .map_err(|m| anyhow::anyhow!("--cycles {m}"))?;
     if let Some(e) = args.eps_abs {
         if !(e.is_finite() && e > 0.0) {
             anyhow::bail!("--eps-abs must be a positive tolerance, got {e}");

@@ -43,9 +43,12 @@ fn time_vehicle(s: &Scenario, cycles: usize) -> anyhow::Result<Vec<f64>> {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    // One timing per cycle, and a scenario of (cycles + 100) × 12 ms: at most 24 h of them.
     if args.cycles == 0 {
         anyhow::bail!("--cycles must be ≥ 1");
     }
+    cuebench::scenario::limits::check_cycles((args.cycles as u64).saturating_add(100), 0.012)
+        .map_err(|m| anyhow::anyhow!("--cycles (+ 100 warm-up) {m}"))?;
     let total = (args.cycles + 100) as f64 * 0.012 + 1.0;
     let pmp = from_overlay_str(&format!("duration = {total}\n"), "bench pmp")?;
     let edp = from_overlay_str(

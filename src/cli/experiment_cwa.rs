@@ -18,7 +18,7 @@ pub struct Args {
     #[arg(long, default_value_t = 5)]
     pub pilots: u64,
     /// Session length, s (D is taken from 5 s on, eq. (29)).
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
     pub duration: f64,
     /// Parent folder of the new run folder.
     #[arg(long, default_value = "runs")]
@@ -32,12 +32,8 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    if !(args.duration.is_finite() && args.duration > 0.0 && args.duration <= 86400.0) {
-        anyhow::bail!(
-            "--duration must be seconds in (0, 86400], got {}",
-            args.duration
-        );
-    }
+    cuebench::scenario::limits::check_duration(args.duration)
+        .map_err(|m| anyhow::anyhow!("--duration {m}"))?;
     if args.pilots == 0 {
         anyhow::bail!("--pilots must be at least 1");
     }

@@ -19,8 +19,8 @@ pub struct Args {
     /// Print JSON instead of the table.
     #[arg(long)]
     json: bool,
-    /// Session length per run, s (default: the scenarios' 30 s, three doublets).
-    #[arg(long)]
+    /// Session length per run, s, in (0, 86400] (default: the scenarios' 30 s, three doublets).
+    #[arg(long, allow_negative_numbers = true)]
     duration: Option<f64>,
     /// Axes to run (default all three).
     #[arg(long, value_delimiter = ',', default_value = "x,y,z")]
@@ -115,9 +115,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         axes.push((*a, channel_index(*a)?));
     }
     if let Some(d) = args.duration {
-        if !(d.is_finite() && d > 0.0) {
-            bail!("--duration must be > 0 s, got {d}");
-        }
+        cuebench::scenario::limits::check_duration(d)
+            .map_err(|m| anyhow::anyhow!("--duration {m}"))?;
     }
     let folder = RunFolder::create(
         &args.out,

@@ -161,6 +161,9 @@ fn axis_scenario(axis: char, settings: &ClosedLoopSettings) -> anyhow::Result<(S
     let s = &mut scenario.vehicle.sum_of_sines;
     s.period = n as f64 * dt;
     if let Some(c) = settings.line_count {
+        if c == 0 {
+            bail!("--line-count must be ≥ 1, got 0");
+        }
         s.count = c;
     }
     let base = std::f64::consts::TAU / s.period;
@@ -175,8 +178,19 @@ fn axis_scenario(axis: char, settings: &ClosedLoopSettings) -> anyhow::Result<(S
             s.frequency_max
         );
     }
+    if settings.periods == 0 {
+        bail!("--periods must be ≥ 1, got 0");
+    }
     // Lead-in + analysed periods, plus a few cycles for the lag-shifted (NaN) tail.
-    scenario.duration = ((1 + settings.periods) * n + 8) as f64 * dt;
+    let duration = ((settings.periods as f64 + 1.0) * n as f64 + 8.0) * dt;
+    cuebench::scenario::limits::check_duration(duration).map_err(|m| {
+        anyhow::anyhow!(
+            "(1 + --periods {}) × --period-s {} s: the session {m}",
+            settings.periods,
+            s.period
+        )
+    })?;
+    scenario.duration = duration;
     Ok((scenario, n))
 }
 

@@ -11,9 +11,13 @@ use anyhow::Context;
 use cuebench::run_folder::RecordingWriter;
 use cuebench::scenario::resolve;
 use cuebench::session::{
-    build_controller, motion_bind_address, mpmca_node_settings, neutral_position, SessionParts,
+    build_controller, motion_bind_address, mpmca_node_settings, neutral_position,
+    with_vehicle_liveness, SessionParts,
 };
-use hil::runtime::MpmcaNode;
+use hil::runtime::{MpmcaNode, MpmcaNodeSettings};
+
+/// Longest wait for the plant's first state after the first hello.
+const CMS_CONNECT_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(30);
 
 /// Options of `cuebench mpmca`.
 #[derive(clap::Args)]
@@ -67,24 +71,45 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     // The controller starts from the neutral pose; the first state message resets it to the
     // plant's measured position.
     let mut client = build_controller(&scenario, &parts, neutral_position(&parts.mpc), sink)?;
-    let settings = mpmca_node_settings(
-        motion_bind_address(args.cms),
-        args.cms,
-        args.reference,
-        args.realtime,
+    let settings = with_vehicle_liveness(
+        mpmca_node_settings(
+            motion_bind_address(args.cms),
+            args.cms,
+            args.reference,
+            args.realtime,
+        ),
+        &scenario,
+        parts.mpc.cycle_time,
     );
+    // Nothing listening at --cms must not mean waiting forever without a word.
+    let settings = MpmcaNodeSettings {
+        connect_timeout: Some(CMS_CONNECT_TIMEOUT),
+        ..settings
+    };
     let node = MpmcaNode::bind(settings).context("binding the MPMCA node")?;
     eprintln!(
         "mpmca: motion socket {}, references on {}",
         node.motion_addr()?,
         args.reference
     );
-    let report = node.run(&mut client).context("MPMCA node")?;
+    let report = match node.run(&mut client) {
+        Err(hil::runtime::NodeError::NoPeer(waited)) => anyhow::bail!(
+            "MPMCA node: no state from the plant at {} within {} s of saying hello (is `cuebench \
+             plant` or the CMS running there?)",
+            args.cms,
+            waited.as_secs_f64()
+        ),
+        other => other.context("MPMCA node")?,
+    };
     println!(
-        "mpmca: {} cycles answered; reference timeouts {}; invalid corrections {}",
+        "mpmca: {} cycles answered; reference timeouts {}; invalid corrections {}; ended: {}",
         client.cycles(),
         report.reference_timeouts,
-        report.invalid_corrections
+        report.invalid_corrections,
+        report.end
     );
+    if let hil::runtime::MpmcaEnd::VehicleDead(_) = report.end {
+        anyhow::bail!("MPMCA node: {}", report.end);
+    }
     Ok(())
 }

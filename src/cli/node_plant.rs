@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use cuebench::nodes::plant_server::ReportRetention;
+use cuebench::scenario::limits::check_cycles;
 use cuebench::scenario::resolve;
 use cuebench::session::{build_plant_server, plant_node_settings, session_cycles, SessionParts};
 use hil::runtime::PlantNode;
@@ -22,7 +23,7 @@ pub struct Args {
     /// Pace cycles on the wall clock instead of lockstep.
     #[arg(long)]
     pub realtime: bool,
-    /// Cycles to run (default: the scenario's duration).
+    /// Cycles to run, at most 86400 s of cycles (default: the scenario's duration).
     #[arg(long)]
     pub cycles: Option<u64>,
     /// Protocol-level recording (CSV, flushed as it goes).
@@ -34,6 +35,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let scenario = resolve(&args.scenario)?;
     let parts = SessionParts::from_scenario(&scenario)?;
     let dt = parts.mpc.cycle_time;
+    if let Some(c) = args.cycles {
+        check_cycles(c, dt).map_err(|m| anyhow::anyhow!("--cycles {m}"))?;
+    }
     let cycles = args.cycles.unwrap_or_else(|| session_cycles(&scenario, dt));
     let mut server = build_plant_server(&scenario, &parts, ReportRetention::Newest)?;
     let mut settings = plant_node_settings(args.listen, dt, cycles, args.realtime);

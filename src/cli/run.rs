@@ -8,6 +8,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use cuebench::run_folder::{utc_timestamp, write_run_plots, RunFolder, RunInfo, Summary};
+use cuebench::scenario::limits::check_duration;
 use cuebench::scenario::{resolve, ClockMode};
 use cuebench::session::{run_session, SessionResult};
 
@@ -25,8 +26,8 @@ pub struct Args {
     /// Pace the plant on the wall clock (12 ms cycles, deadlines enforced) instead of lockstep.
     #[arg(long)]
     pub realtime: bool,
-    /// Session length in seconds (overrides the scenario's `duration`).
-    #[arg(long)]
+    /// Session length in seconds, in (0, 86400] (overrides the scenario's `duration`).
+    #[arg(long, allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Print the summary as JSON instead of a table.
     #[arg(long)]
@@ -39,9 +40,7 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let mut scenario = resolve(&args.scenario)?;
     if let Some(d) = args.duration {
-        if !(d.is_finite() && d > 0.0 && d <= 24.0 * 3600.0) {
-            anyhow::bail!("--duration must be a number of seconds in (0, 86400], got {d}");
-        }
+        check_duration(d).map_err(|m| anyhow::anyhow!("--duration {m}"))?;
         scenario.duration = d;
     }
     if args.realtime {
@@ -91,6 +90,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             result.plant_node.server.late
         );
         println!("run folder: {}", folder.path().display());
+    }
+    if let hil::runtime::MpmcaEnd::VehicleDead(_) = result.mpmca_end {
+        anyhow::bail!(
+            "session `{}` ended early: {} (run folder {})",
+            scenario.name,
+            result.mpmca_end,
+            folder.path().display()
+        );
     }
     Ok(())
 }

@@ -24,7 +24,8 @@ impl VehicleSource {
     /// step one cycle beyond, for a last pull); the first frame (t = 0) is computed here.
     pub fn new(mut vehicle: Vehicle, cycle_s: f64, cycles: u64) -> Self {
         let frame = vehicle.next_cycle().clone();
-        let mut velocity_log = Vec::with_capacity(cycles as usize + 1);
+        let mut velocity_log =
+            Vec::with_capacity(hil::preallocation::preallocation(cycles.saturating_add(1)));
         velocity_log.push(frame.helicopter_velocity);
         Self {
             vehicle,

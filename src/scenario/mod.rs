@@ -3,6 +3,7 @@
 //! them (deep merge); one registry serves the CLI, the tests and the benchmarks.
 
 mod deep_merge;
+pub mod limits;
 #[allow(clippy::module_inception)]
 mod scenario;
 mod scenario_error;

@@ -4,6 +4,9 @@ use serde::de::DeserializeOwned;
 use serde::Deserialize;
 
 use super::deep_merge::deep_merge;
+use super::limits::{
+    check_duration, DURATION_MAX_S, HORIZON_STEPS_MAX, SINE_COUNT_MAX, STEP_MAX_S, STEP_MIN_S,
+};
 use super::scenario_error::ScenarioError;
 use super::scenario_sections::{
     ClockSettings, ControllerSettings, PredictionMethod, PredictionSettings,
@@ -163,7 +166,11 @@ impl Scenario {
 
     /// An error about the key at dotted `path`, attributed to the layer that set it.
     pub fn key_error(&self, path: &str, message: impl Into<String>) -> ScenarioError {
-        let keys: Vec<String> = path.split('.').map(str::to_string).collect();
+        // `remnant_rms[1]` is set by the layer that sets `remnant_rms`.
+        let keys: Vec<String> = path
+            .split('.')
+            .map(|k| k.split('[').next().unwrap_or(k).to_string())
+            .collect();
         ScenarioError::Key {
             file: self.origins.file_of(&keys).to_string(),
             path: path.to_string(),
@@ -187,9 +194,30 @@ impl Scenario {
                 Err(self.key_error(path, format!("must be finite and ≥ 0, got {v}")))
             }
         };
-        positive("duration", self.duration)?;
+        let step = |path: &str, v: f64| {
+            if (STEP_MIN_S..=STEP_MAX_S).contains(&v) {
+                Ok(())
+            } else {
+                Err(self.key_error(
+                    path,
+                    format!("must be seconds in [{STEP_MIN_S}, {STEP_MAX_S}], got {v:?}"),
+                ))
+            }
+        };
+        // Times within a session: finite, ≥ 0 and at most the longest session.
+        let session_time = |path: &str, v: f64| {
+            if v.is_finite() && (0.0..=DURATION_MAX_S).contains(&v) {
+                Ok(())
+            } else {
+                Err(self.key_error(
+                    path,
+                    format!("must be seconds in [0, {DURATION_MAX_S}], got {v:?}"),
+                ))
+            }
+        };
+        check_duration(self.duration).map_err(|m| self.key_error("duration", m))?;
         let v = &self.vehicle;
-        positive("vehicle.dt", v.dt)?;
+        step("vehicle.dt", v.dt)?;
         let s = &v.synthetic;
         non_negative("vehicle.synthetic.parameter_spread", s.parameter_spread)?;
         for (i, x) in s.remnant_rms.iter().enumerate() {
@@ -205,7 +233,8 @@ impl Scenario {
         )?;
         let d = &v.doublet;
         positive("vehicle.doublet.half_period", d.half_period)?;
-        non_negative("vehicle.doublet.start", d.start)?;
+        session_time("vehicle.doublet.half_period", d.half_period)?;
+        session_time("vehicle.doublet.start", d.start)?;
         if !(d.amplitude.is_finite()) {
             return Err(self.key_error("vehicle.doublet.amplitude", "must be finite"));
         }
@@ -222,6 +251,7 @@ impl Scenario {
         let m = &v.sum_of_sines;
         positive("vehicle.sum_of_sines.frequency_min", m.frequency_min)?;
         positive("vehicle.sum_of_sines.period", m.period)?;
+        session_time("vehicle.sum_of_sines.period", m.period)?;
         non_negative("vehicle.sum_of_sines.rms", m.rms)?;
         if !(m.frequency_max.is_finite() && m.frequency_max > m.frequency_min) {
             return Err(self.key_error(
@@ -231,11 +261,13 @@ impl Scenario {
         }
         let base = 2.0 * std::f64::consts::PI / m.period;
         let available = (m.frequency_max / base).floor() - (m.frequency_min / base).ceil() + 1.0;
+        let available = available.min(SINE_COUNT_MAX as f64);
         if m.count == 0 || (m.count as f64) > available {
             return Err(self.key_error(
                 "vehicle.sum_of_sines.count",
                 format!(
-                    "must be ≥ 1 and ≤ {available} (the multiples of 2π/period in the band), got {}",
+                    "must be ≥ 1 and ≤ {available} (the multiples of 2π/period in the band, \
+                     at most {SINE_COUNT_MAX}), got {}",
                     m.count
                 ),
             ));
@@ -244,7 +276,7 @@ impl Scenario {
             return Err(self.key_error(&format!("vehicle.gamepad.{field}"), message));
         }
         let p = &self.prediction;
-        positive("prediction.dt", p.dt)?;
+        step("prediction.dt", p.dt)?;
         let ratio = p.dt / v.dt;
         if (ratio - ratio.round()).abs() > 1e-9 || ratio.round() < 1.0 {
             return Err(self.key_error(
@@ -255,8 +287,15 @@ impl Scenario {
                 ),
             ));
         }
-        if p.horizon_steps == 0 {
-            return Err(self.key_error("prediction.horizon_steps", "must be ≥ 1"));
+        if !(1..=HORIZON_STEPS_MAX).contains(&p.horizon_steps) {
+            return Err(self.key_error(
+                "prediction.horizon_steps",
+                format!(
+                    "must be in 1..={HORIZON_STEPS_MAX} (the rows one reference datagram \
+                     carries), got {}",
+                    p.horizon_steps
+                ),
+            ));
         }
         non_negative("prediction.edp.alpha", p.edp.alpha)?;
         let helicopter = matches!(
@@ -278,6 +317,17 @@ impl Scenario {
             }
             _ => {}
         }
+        let c = &self.clock;
+        let within = |path: &str, v: f64, lo: f64, hi: f64| {
+            if (lo..=hi).contains(&v) {
+                Ok(())
+            } else {
+                Err(self.key_error(path, format!("must be seconds in [{lo}, {hi}], got {v:?}")))
+            }
+        };
+        within("clock.vehicle_silence", c.vehicle_silence, 0.05, 60.0)?;
+        within("clock.vehicle_wait", c.vehicle_wait, 0.05, 600.0)?;
+        within("clock.washout", c.washout, 0.0, 60.0)?;
         if let Err((field, message)) = self.controller.cwa.validate() {
             return Err(self.key_error(&format!("controller.cwa.{field}"), message));
         }

@@ -66,9 +66,17 @@ pub enum ClockMode {
 }
 
 /// The `[clock]` section.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ClockSettings {
     /// Lockstep or real time.
     pub mode: ClockMode,
+    /// Real time: no reference from the vehicle for this long, s, declares it dead.
+    pub vehicle_silence: f64,
+    /// Lockstep: the longest wait for the reference of one cycle, s; unanswered (after a first
+    /// reference), it declares the vehicle dead.
+    pub vehicle_wait: f64,
+    /// After the vehicle's death: how long the controller still runs on the rest reference
+    /// so the simulator washes out, s; then the session ends.
+    pub washout: f64,
 }

@@ -154,7 +154,7 @@ fn wrong_type_is_named_with_its_path_and_file() {
 fn wrong_value_is_named_with_its_path_and_file() {
     let (file, path, msg) = key_error(from_overlay_str("[vehicle]\ndt = -0.006\n", USER));
     assert_eq!((file.as_str(), path.as_str()), (USER, "vehicle.dt"));
-    assert!(msg.contains("> 0"), "{msg}");
+    assert!(msg.contains("[0.0001, 1]"), "{msg}");
     let (_, path, msg) = key_error(from_overlay_str("[controller]\nkind = \"lqr\"\n", USER));
     assert_eq!(path, "controller.kind");
     assert!(msg.contains("unknown variant"), "{msg}");
@@ -245,4 +245,65 @@ fn resolve_takes_names_then_files_and_lists_names_otherwise() {
         Err(ScenarioError::UnknownName { known, .. }) => assert!(known.contains("default")),
         other => panic!("expected UnknownName, got {other:?}"),
     }
+}
+
+#[test]
+fn issue_21_ranges_are_checked_when_the_file_is_read() {
+    // Each of these once panicked, aborted or ran for a minute before failing: duration 1e300
+    // (capacity overflow in `run` and `plant`), horizon_steps 100000 (rejected after 61 s).
+    let cases = [
+        ("duration = 1e300\n", "duration", "(0, 86400]"),
+        ("duration = 86400.5\n", "duration", "(0, 86400]"),
+        ("duration = -1.0\n", "duration", "(0, 86400]"),
+        (
+            "[prediction]\nhorizon_steps = 100000\n",
+            "prediction.horizon_steps",
+            "1..=1362",
+        ),
+        ("[vehicle]\ndt = 1e-12\n", "vehicle.dt", "[0.0001, 1]"),
+        (
+            "[vehicle.sum_of_sines]\nperiod = 1e300\n",
+            "vehicle.sum_of_sines.period",
+            "[0, 86400]",
+        ),
+        (
+            "[clock]\nvehicle_silence = 0.0\n",
+            "clock.vehicle_silence",
+            "[0.05, 60]",
+        ),
+        ("[clock]\nwashout = nan\n", "clock.washout", "[0, 60]"),
+    ];
+    for (text, key, range) in cases {
+        let t0 = std::time::Instant::now();
+        let (file, path, msg) = key_error(from_overlay_str(text, USER));
+        assert_eq!((file.as_str(), path.as_str()), (USER, key), "{text}");
+        assert!(msg.contains(range), "{text}: {msg}");
+        // Refused at reading, not after a session: well under a second even in debug.
+        assert!(t0.elapsed() < std::time::Duration::from_secs(5), "{text}");
+    }
+    // The stated defaults of the liveness keys (fixtures/scenarios/default.toml).
+    let s = Scenario::default_embedded();
+    assert_eq!(
+        (
+            s.clock.vehicle_silence,
+            s.clock.vehicle_wait,
+            s.clock.washout
+        ),
+        (0.5, 2.0, 3.0)
+    );
+}
+
+#[test]
+fn a_nan_in_a_list_of_the_users_file_names_the_users_file() {
+    // Issue 21: reported against `fixtures/scenarios/default.toml (embedded)` before, because
+    // the indexed path `remnant_rms[1]` was looked up as a key of its own.
+    let (file, path, msg) = key_error(from_overlay_str(
+        "[vehicle.synthetic]\nremnant_rms = [0.03, nan, 0.03, 0.03]\n",
+        USER,
+    ));
+    assert_eq!(
+        (file.as_str(), path.as_str()),
+        (USER, "vehicle.synthetic.remnant_rms[1]")
+    );
+    assert!(msg.contains("NaN"), "{msg}");
 }

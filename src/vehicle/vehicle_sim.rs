@@ -208,7 +208,8 @@ impl Vehicle {
                 "the preview prediction needs an excitation source".into(),
             ));
         }
-        let steps = (duration / dt).ceil().max(0.0) as usize + 1;
+        // `as u64` saturates; the log grows past the pre-allocation as the flight goes on.
+        let steps = ((duration / dt).ceil().max(0.0) as u64).saturating_add(1);
         Ok(Vehicle {
             dt,
             steps_per_cycle: ratio.round() as u64,
@@ -223,7 +224,7 @@ impl Vehicle {
                 helicopter_velocity: [f64::NAN; 3],
                 applied_inputs: [f64::NAN; 4],
             },
-            applied_log: Vec::with_capacity(steps),
+            applied_log: Vec::with_capacity(hil::preallocation::preallocation(steps)),
         })
     }
 

@@ -1,5 +1,6 @@
 //! Cycle-start jitter of the real-time clock: how late each cycle started.
 
+use crate::preallocation::preallocation;
 use std::time::Duration;
 
 /// Lateness of each cycle start relative to its schedule, collected during a run.
@@ -22,10 +23,12 @@ pub struct JitterSummary {
 }
 
 impl CycleJitter {
-    /// Room for `cycles` samples (allocated once).
-    pub fn with_capacity(cycles: usize) -> Self {
+    /// Room for `cycles` samples, at most [`crate::preallocation::PREALLOCATION_MAX`] up
+    /// front (beyond that the buffer grows with the run: any `cycles`, `u64::MAX` included,
+    /// is safe to pass).
+    pub fn with_capacity(cycles: u64) -> Self {
         Self {
-            samples_us: Vec::with_capacity(cycles),
+            samples_us: Vec::with_capacity(preallocation(cycles)),
         }
     }
 
@@ -55,6 +58,19 @@ impl CycleJitter {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn any_cycle_count_is_accepted_without_a_huge_allocation() {
+        // `plant --realtime --cycles 18446744073709551615` panicked here with "capacity
+        // overflow" (8 × 2^64 bytes), `--cycles 1000000000000` aborted allocating 8 TB.
+        for cycles in [u64::MAX, 1_000_000_000_000] {
+            let j = CycleJitter::with_capacity(cycles);
+            assert_eq!(
+                j.samples_us.capacity(),
+                crate::preallocation::PREALLOCATION_MAX
+            );
+        }
+    }
 
     #[test]
     fn nearest_rank_percentiles_of_1_to_100_us() {

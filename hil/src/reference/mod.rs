@@ -7,6 +7,7 @@ pub mod reference_codec;
 pub mod reference_error;
 pub mod reference_frame;
 pub mod sender;
+pub mod sequence_window;
 
 pub use receiver::{ReceiverEvent, ReceiverSettings, ReceiverStats, ReferenceReceiver};
 pub use reference_codec::{
@@ -14,5 +15,9 @@ pub use reference_codec::{
     REFERENCE_MAGIC, REFERENCE_MAX_DATAGRAM, REFERENCE_VERSION,
 };
 pub use reference_error::{ReferenceDecodeCounters, ReferenceDecodeError, ReferenceEncodeError};
-pub use reference_frame::{Reference, MAX_HORIZON};
+pub use reference_frame::{
+    Reference, MAX_HORIZON, REFERENCE_DT_MAX_S, REFERENCE_DT_MIN_S, REFERENCE_TIME_MAX_S,
+    REFERENCE_VALUE_MAX,
+};
 pub use sender::{ReferenceSender, SenderEvent, SenderStats};
+pub use sequence_window::{sequence_order, SequenceOrder, SEQUENCE_WINDOW_DEFAULT};

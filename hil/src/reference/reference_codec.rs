@@ -17,10 +17,17 @@
 //! | end − 4 | 4 | CRC-32 of all bytes before it |
 //!
 //! A reference is 92 + 48 N bytes (19 724 at N = 409), a pull 28 bytes.
+//!
+//! Ranges, checked by the encoder and the decoder alike ([`super::reference_frame`]): `time`
+//! in [0, 10^6] s, `dt` in [10^-4, 1] s, N ≤ 1362, every ŷ and ŷp entry finite with magnitude
+//! ≤ 1000 (m/s², rad/s).
 
 use super::crc32::crc32;
 use super::reference_error::{ReferenceDecodeError, ReferenceEncodeError};
-use super::reference_frame::{Reference, MAX_HORIZON};
+use super::reference_frame::{
+    Reference, MAX_HORIZON, REFERENCE_DT_MAX_S, REFERENCE_DT_MIN_S, REFERENCE_TIME_MAX_S,
+    REFERENCE_VALUE_MAX,
+};
 
 /// `CBRF`: cuebench reference frame.
 pub const REFERENCE_MAGIC: [u8; 4] = *b"CBRF";
@@ -71,6 +78,39 @@ fn finite(values: &[f64], field: &'static str) -> Result<(), ReferenceEncodeErro
     }
 }
 
+fn time_in_range(time: f64) -> bool {
+    (0.0..=REFERENCE_TIME_MAX_S).contains(&time)
+}
+
+fn dt_in_range(dt: f64) -> bool {
+    (REFERENCE_DT_MIN_S..=REFERENCE_DT_MAX_S).contains(&dt)
+}
+
+fn value_in_range(v: f64) -> bool {
+    v.abs() <= REFERENCE_VALUE_MAX
+}
+
+fn encode_ranges(r: &Reference) -> Result<(), ReferenceEncodeError> {
+    let range = |field| Err(ReferenceEncodeError::OutOfRange { field });
+    if !time_in_range(r.time) {
+        return range("time");
+    }
+    if !dt_in_range(r.dt) {
+        return Err(ReferenceEncodeError::BadStep);
+    }
+    if !r.current.iter().all(|v| value_in_range(*v)) {
+        return range("current");
+    }
+    if !r
+        .prediction
+        .iter()
+        .all(|row| row.iter().all(|v| value_in_range(*v)))
+    {
+        return range("prediction");
+    }
+    Ok(())
+}
+
 /// Encode `r` with sequence number `sequence` into `out` (cleared first; reserve
 /// [`REFERENCE_MAX_DATAGRAM`] once to never reallocate). Returns the length.
 pub fn encode_reference(
@@ -87,9 +127,6 @@ pub fn encode_reference(
     }
     finite(&[r.time], "time")?;
     finite(&[r.dt], "dt")?;
-    if r.dt <= 0.0 {
-        return Err(ReferenceEncodeError::BadStep);
-    }
     finite(&r.current, "current")?;
     if !r
         .prediction
@@ -100,6 +137,7 @@ pub fn encode_reference(
             field: "prediction",
         });
     }
+    encode_ranges(r)?;
     out.clear();
     header(out, KIND_REFERENCE, sequence, r.time);
     out.extend_from_slice(&r.dt.to_le_bytes());
@@ -121,6 +159,9 @@ pub fn encode_reference(
 /// Encode a pull request for vehicle time `time` (s).
 pub fn encode_pull(sequence: u64, time: f64) -> Result<[u8; PULL_LEN], ReferenceEncodeError> {
     finite(&[time], "time")?;
+    if !time_in_range(time) {
+        return Err(ReferenceEncodeError::OutOfRange { field: "time" });
+    }
     let mut v = Vec::with_capacity(PULL_LEN);
     header(&mut v, KIND_PULL, sequence, time);
     let crc = crc32(&v);
@@ -139,7 +180,8 @@ fn f64_at(b: &[u8], at: usize) -> f64 {
 /// Decode a datagram. A reference is written into `out` (its `prediction` is cleared and
 /// refilled; with capacity [`MAX_HORIZON`] it never reallocates); on error `out` may hold a
 /// partial frame, so decode into scratch and swap on success. Checks, in order: length, magic,
-/// checksum, version, kind, reserved fields, N against the length, finiteness, dt > 0.
+/// checksum, version, kind, reserved fields, N against the length, finiteness, ranges (module
+/// docs).
 pub fn decode_datagram(
     bytes: &[u8],
     out: &mut Reference,
@@ -181,6 +223,9 @@ pub fn decode_datagram(
     if !time.is_finite() {
         return Err(ReferenceDecodeError::NonFinite { field: "time" });
     }
+    if !time_in_range(time) {
+        return Err(ReferenceDecodeError::OutOfRange { field: "time" });
+    }
     match bytes[5] {
         KIND_PULL => {
             if len != PULL_LEN {
@@ -216,7 +261,7 @@ pub fn decode_datagram(
             if !dt.is_finite() {
                 return Err(ReferenceDecodeError::NonFinite { field: "dt" });
             }
-            if dt <= 0.0 {
+            if !dt_in_range(dt) {
                 return Err(ReferenceDecodeError::BadStep);
             }
             out.sequence = sequence;
@@ -227,6 +272,9 @@ pub fn decode_datagram(
                 if !v.is_finite() {
                     return Err(ReferenceDecodeError::NonFinite { field: "current" });
                 }
+                if !value_in_range(v) {
+                    return Err(ReferenceDecodeError::OutOfRange { field: "current" });
+                }
                 out.current[k] = v;
             }
             out.prediction.clear();
@@ -236,6 +284,11 @@ pub fn decode_datagram(
                     *v = f64_at(row, 8 * k);
                     if !v.is_finite() {
                         return Err(ReferenceDecodeError::NonFinite {
+                            field: "prediction",
+                        });
+                    }
+                    if !value_in_range(*v) {
+                        return Err(ReferenceDecodeError::OutOfRange {
                             field: "prediction",
                         });
                     }

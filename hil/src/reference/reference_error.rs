@@ -65,9 +65,16 @@ pub enum ReferenceDecodeError {
         /// `time`, `dt`, `current` or `prediction`.
         field: &'static str,
     },
-    /// dt ≤ 0.
-    #[error("prediction step dt is not positive")]
+    /// dt outside [`super::REFERENCE_DT_MIN_S`, `super::REFERENCE_DT_MAX_S`].
+    #[error("prediction step dt outside [1e-4, 1] s")]
     BadStep,
+    /// A finite value outside its stated range: `time` outside [0, 10^6] s, or a ŷ/ŷp entry
+    /// with magnitude above 1000 ([`super::reference_frame`]).
+    #[error("{field} outside its range")]
+    OutOfRange {
+        /// `time`, `current` or `prediction`.
+        field: &'static str,
+    },
 }
 
 /// Why a reference could not be encoded.
@@ -87,9 +94,16 @@ pub enum ReferenceEncodeError {
         /// Field name.
         field: &'static str,
     },
-    /// dt ≤ 0.
-    #[error("prediction step dt is not positive")]
+    /// dt outside [`super::REFERENCE_DT_MIN_S`, `super::REFERENCE_DT_MAX_S`].
+    #[error("prediction step dt outside [1e-4, 1] s")]
     BadStep,
+    /// A finite value outside its stated range: `time` outside [0, 10^6] s, or a ŷ/ŷp entry
+    /// with magnitude above 1000 ([`super::reference_frame`]).
+    #[error("{field} outside its range")]
+    OutOfRange {
+        /// `time`, `current` or `prediction`.
+        field: &'static str,
+    },
 }
 
 /// Rejected reference-channel datagrams per kind.
@@ -103,6 +117,8 @@ pub struct ReferenceDecodeCounters {
     pub header: u64,
     /// NaN or infinite values.
     pub non_finite: u64,
+    /// Finite values outside their range (time, ŷ, ŷp).
+    pub out_of_range: u64,
 }
 
 impl ReferenceDecodeCounters {
@@ -120,12 +136,13 @@ impl ReferenceDecodeCounters {
             | E::HorizonTooLong { .. }
             | E::BadStep => &mut self.header,
             E::NonFinite { .. } => &mut self.non_finite,
+            E::OutOfRange { .. } => &mut self.out_of_range,
         };
         *slot += 1;
     }
 
     /// Total rejected.
     pub fn total(&self) -> u64 {
-        self.framing + self.checksum + self.header + self.non_finite
+        self.framing + self.checksum + self.header + self.non_finite + self.out_of_range
     }
 }

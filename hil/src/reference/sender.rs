@@ -9,6 +9,7 @@ use super::reference_codec::{
 };
 use super::reference_error::{ReferenceDecodeCounters, ReferenceEncodeError};
 use super::reference_frame::Reference;
+use super::sequence_window::{sequence_order, SequenceOrder, SEQUENCE_WINDOW_DEFAULT};
 use crate::transmit::Transmit;
 use std::net::SocketAddr;
 use std::time::Duration;
@@ -30,20 +31,28 @@ pub struct SenderStats {
     pub sent: u64,
     /// Pulls accepted.
     pub pulls: u64,
-    /// Pulls with a sequence not newer than the last (duplicated or reordered).
+    /// Pulls with a sequence not newer than the last (duplicated or reordered), or more than
+    /// the window ahead of it ([`super::sequence_window`]).
     pub stale_pulls: u64,
+    /// Pulls taken out of sequence order after [`PULL_RESYNC_AFTER`] without an accepted one.
+    pub resyncs: u64,
     /// Datagrams from another address than the MPMCA.
     pub foreign: u64,
     /// Valid datagrams of the wrong kind (a reference sent to the vehicle).
     pub unexpected: u64,
 }
 
+/// After this long without an accepted pull, a pull for a later time is taken whatever its
+/// sequence (the MPMCA restarted its numbering, or a bad pull took numbers ahead): 500 ms.
+pub const PULL_RESYNC_AFTER: Duration = Duration::from_millis(500);
+
 /// The vehicle side of the reference channel; its peer (the MPMCA's reference address) is
 /// fixed at construction.
 pub struct ReferenceSender {
     peer: SocketAddr,
     sequence: u64,
-    last_pull: Option<u64>,
+    /// Sequence, time and receive time of the last accepted pull.
+    last_pull: Option<(u64, f64, Duration)>,
     pending_pull: Option<f64>,
     stats: SenderStats,
     decode_errors: ReferenceDecodeCounters,
@@ -93,18 +102,26 @@ impl ReferenceSender {
     }
 
     /// Feed one received datagram (pulls from the MPMCA).
-    pub fn handle_datagram(&mut self, _now: Duration, from: SocketAddr, bytes: &[u8]) {
+    pub fn handle_datagram(&mut self, now: Duration, from: SocketAddr, bytes: &[u8]) {
         if from != self.peer {
             self.stats.foreign += 1;
             return;
         }
         match decode_datagram(bytes, &mut self.scratch) {
             Ok(ReferenceDatagram::Pull { sequence, time }) => {
-                if self.last_pull.is_some_and(|last| sequence <= last) {
-                    self.stats.stale_pulls += 1;
-                    return;
+                if let Some((last, last_time, at)) = self.last_pull {
+                    if sequence_order(sequence, last, SEQUENCE_WINDOW_DEFAULT)
+                        != SequenceOrder::Ahead
+                    {
+                        if time > last_time && now >= at + PULL_RESYNC_AFTER {
+                            self.stats.resyncs += 1;
+                        } else {
+                            self.stats.stale_pulls += 1;
+                            return;
+                        }
+                    }
                 }
-                self.last_pull = Some(sequence);
+                self.last_pull = Some((sequence, time, now));
                 self.stats.pulls += 1;
                 self.pending_pull = Some(time);
             }

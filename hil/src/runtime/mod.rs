@@ -8,7 +8,9 @@ pub mod plant_node;
 pub mod reference_mode;
 pub mod vehicle_node;
 
-pub use mpmca_node::{MpmcaNode, MpmcaNodeSettings, MpmcaReport, ReferenceLink, ReferenceMode};
+pub use mpmca_node::{
+    MpmcaEnd, MpmcaNode, MpmcaNodeSettings, MpmcaReport, ReferenceLink, ReferenceMode, VehicleDeath,
+};
 pub use node_error::NodeError;
 pub use node_traits::{MotionClient, MotionServer, ReferenceSource, ServerControl};
 pub use pacing::Pacing;

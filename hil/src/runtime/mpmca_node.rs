@@ -22,8 +22,17 @@ pub struct ReferenceLink {
     pub receiver: ReceiverSettings,
     /// Push or pull.
     pub mode: ReferenceMode,
-    /// Pull mode: longest wait for the reference of one cycle. Default 2 s.
+    /// Pull mode (lockstep): longest wait for the reference of one cycle; once a reference
+    /// has arrived, a wait that ends unanswered declares the vehicle dead. Default 2 s.
     pub wait_timeout: Duration,
+    /// Push mode (real time): no reference accepted for this long, after a first one,
+    /// declares the vehicle dead. Default 500 ms.
+    pub vehicle_silence: Duration,
+    /// Once the vehicle is dead: states still answered on the rest reference (no reference:
+    /// the controller cues nothing, ŷ = [0, 0, g, 0, 0, 0]) so the simulator washes out toward
+    /// its neutral pose and comes to rest; then the node leaves ([`MpmcaEnd::VehicleDead`]) and
+    /// the plant stops under control on the missing replies. Default 250 (3 s of 12 ms).
+    pub washout_cycles: u64,
 }
 
 impl Default for ReferenceLink {
@@ -33,6 +42,8 @@ impl Default for ReferenceLink {
             receiver: ReceiverSettings::default(),
             mode: ReferenceMode::Pull,
             wait_timeout: Duration::from_secs(2),
+            vehicle_silence: Duration::from_millis(500),
+            washout_cycles: 250,
         }
     }
 }
@@ -67,6 +78,56 @@ impl Default for MpmcaNodeSettings {
     }
 }
 
+/// Why an MPMCA run ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MpmcaEnd {
+    /// The plant ended the session or went silent (RSI session lost).
+    PlantGone,
+    /// `max_cycles` states were answered.
+    MaxCycles,
+    /// The vehicle went silent: after the washout the node left.
+    VehicleDead(VehicleDeath),
+}
+
+/// How the vehicle was declared dead.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VehicleDeath {
+    /// States answered when it was declared dead (the washout started with the next).
+    pub cycle: u64,
+    /// Receiver time since the last accepted reference, s.
+    pub silent_s: f64,
+    /// Vehicle time of the last accepted reference, s.
+    pub last_reference_time: f64,
+    /// Pull mode: the vehicle time the unanswered pull asked for, s.
+    pub waited_for_time: Option<f64>,
+    /// The vehicle's address, if known.
+    pub vehicle: Option<SocketAddr>,
+}
+
+impl std::fmt::Display for MpmcaEnd {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            MpmcaEnd::PlantGone => write!(f, "the plant ended the session or went silent"),
+            MpmcaEnd::MaxCycles => write!(f, "the requested number of cycles was answered"),
+            MpmcaEnd::VehicleDead(d) => {
+                let who = d
+                    .vehicle
+                    .map_or("the vehicle".to_string(), |a| format!("vehicle {a}"));
+                write!(f, "{who} silent for {:.3} s", d.silent_s)?;
+                if let Some(t) = d.waited_for_time {
+                    write!(f, " (no answer to the pull for vehicle time {t:.3} s)")?;
+                }
+                write!(
+                    f,
+                    " after its reference for {:.3} s: declared dead at cycle {}, washed out \
+                     on the rest reference, then left",
+                    d.last_reference_time, d.cycle
+                )
+            }
+        }
+    }
+}
+
 /// What an MPMCA run did.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MpmcaReport {
@@ -82,6 +143,18 @@ pub struct MpmcaReport {
     pub reference_timeouts: u64,
     /// Corrections the controller returned that do not encode (NaN, out of range); not sent.
     pub invalid_corrections: u64,
+    /// Why the run ended.
+    pub end: MpmcaEnd,
+}
+
+/// What [`MpmcaNode`]'s reference update found.
+enum ReferenceUpdate {
+    /// Up to date (or no reference link).
+    Ready,
+    /// Pull mode, before any reference: the wait ran out.
+    TimedOut,
+    /// The vehicle is dead.
+    Dead(VehicleDeath),
 }
 
 /// A bound MPMCA node.
@@ -134,6 +207,7 @@ impl MpmcaNode {
         let mut answered = 0u64;
         client.connect(clock.now());
         let mut lost = false;
+        let mut death: Option<VehicleDeath> = None;
         loop {
             if let Some(limit) = self.settings.connect_timeout {
                 // While connecting the client wakes at least every hello interval.
@@ -156,10 +230,23 @@ impl MpmcaNode {
             if let Some(m) = newest {
                 let first = *first_ipoc.get_or_insert(m.ipoc);
                 let time = m.ipoc.saturating_sub(first) as f64 / 1000.0;
-                if !self.update_reference(&clock, time)? {
-                    reference_timeouts += 1;
+                if death.is_none() {
+                    match self.update_reference(&clock, time)? {
+                        ReferenceUpdate::Ready => {}
+                        ReferenceUpdate::TimedOut => reference_timeouts += 1,
+                        ReferenceUpdate::Dead(mut d) => {
+                            reference_timeouts += u64::from(d.waited_for_time.is_some());
+                            d.cycle = answered;
+                            death = Some(d);
+                        }
+                    }
                 }
-                let reference = self.reference.as_ref().and_then(|(_, r, _)| r.latest());
+                // After the vehicle's death the controller gets no reference: it cues
+                // nothing and washes out.
+                let reference = match death {
+                    Some(_) => None,
+                    None => self.reference.as_ref().and_then(|(_, r, _)| r.latest()),
+                };
                 if let Some(c) = controller.on_state(&m, reference) {
                     // A correction that does not encode (NaN, |x| > 1e9 wire units) is not
                     // sent: the plant counts the cycle late and stops after its limit, as for
@@ -173,7 +260,14 @@ impl MpmcaNode {
                 }
                 answered += 1;
             }
-            if lost || self.settings.max_cycles.is_some_and(|n| answered >= n) {
+            let washed_out = death.is_some_and(|d| {
+                let washout = self
+                    .reference
+                    .as_ref()
+                    .map_or(0, |(_, _, l)| l.washout_cycles);
+                answered > d.cycle + washout
+            });
+            if lost || washed_out || self.settings.max_cycles.is_some_and(|n| answered >= n) {
                 break;
             }
             let deadline = client.poll_timeout();
@@ -198,34 +292,63 @@ impl MpmcaNode {
             reference_decode_errors,
             reference_timeouts,
             invalid_corrections,
+            end: match death {
+                Some(d) if !lost => MpmcaEnd::VehicleDead(d),
+                _ if lost => MpmcaEnd::PlantGone,
+                _ => MpmcaEnd::MaxCycles,
+            },
         })
     }
 
     /// Bring the reference up to date for plant time `time` (s since the first state). Push:
-    /// take what has arrived. Pull: ask and wait. Returns false on a pull timeout.
-    fn update_reference(&mut self, clock: &WallClock, time: f64) -> Result<bool, NodeError> {
+    /// take what has arrived; dead after `vehicle_silence` without a reference. Pull: ask and
+    /// wait at most `wait_timeout`; dead if that wait ends unanswered after a first reference.
+    fn update_reference(
+        &mut self,
+        clock: &WallClock,
+        time: f64,
+    ) -> Result<ReferenceUpdate, NodeError> {
         let Some((transport, receiver, link)) = self.reference.as_mut() else {
-            return Ok(true);
+            return Ok(ReferenceUpdate::Ready);
+        };
+        let death = |receiver: &ReferenceReceiver, now: Duration, waited: Option<f64>| {
+            receiver.last_accepted_at().map(|at| VehicleDeath {
+                cycle: 0,
+                silent_s: now.saturating_sub(at).as_secs_f64(),
+                last_reference_time: receiver.latest().map_or(0.0, |r| r.time),
+                waited_for_time: waited,
+                vehicle: receiver.peer(),
+            })
         };
         match link.mode {
             ReferenceMode::Push => {
                 while let Some((from, bytes)) = transport.try_recv()? {
                     receiver.handle_datagram(clock.now(), from, bytes);
                 }
-                receiver.handle_timeout(clock.now());
+                let now = clock.now();
+                receiver.handle_timeout(now);
                 while receiver.poll_event().is_some() {}
-                Ok(true)
+                let silent = receiver
+                    .last_accepted_at()
+                    .is_some_and(|at| now >= at + link.vehicle_silence);
+                match death(receiver, now, None) {
+                    Some(d) if silent => Ok(ReferenceUpdate::Dead(d)),
+                    _ => Ok(ReferenceUpdate::Ready),
+                }
             }
             ReferenceMode::Pull => {
                 let give_up = clock.now() + link.wait_timeout;
                 loop {
                     if receiver.covers(time) {
                         while receiver.poll_event().is_some() {}
-                        return Ok(true);
+                        return Ok(ReferenceUpdate::Ready);
                     }
                     let now = clock.now();
                     if now >= give_up {
-                        return Ok(false);
+                        return Ok(match death(receiver, now, Some(time)) {
+                            Some(d) => ReferenceUpdate::Dead(d),
+                            None => ReferenceUpdate::TimedOut,
+                        });
                     }
                     if !receiver.pull_pending() {
                         receiver.pull(now, time);

@@ -2,12 +2,28 @@
 
 use crate::rsi::{ReplyError, SendStateError, SettingsError};
 
+impl From<std::io::Error> for NodeError {
+    fn from(e: std::io::Error) -> Self {
+        NodeError::Io(e)
+    }
+}
+
 /// Why a node stopped with an error.
 #[derive(Debug, thiserror::Error)]
 pub enum NodeError {
-    /// Socket error.
+    /// Socket error (the cause is in the message, not repeated as a source).
     #[error("socket: {0}")]
-    Io(#[from] std::io::Error),
+    Io(std::io::Error),
+    /// The recording could not be created or written.
+    #[error("{operation} {}: {cause}", path.display())]
+    Record {
+        /// The recording's path.
+        path: std::path::PathBuf,
+        /// What failed: "creating the recording", "writing the recording".
+        operation: &'static str,
+        /// The cause (in the message, not repeated as a source).
+        cause: std::io::Error,
+    },
     /// Invalid settings.
     #[error("settings: {0}")]
     Settings(#[from] SettingsError),

@@ -12,7 +12,7 @@ use crate::rsi::{
     ServerStats, StopReason, AXIS_COUNT,
 };
 use std::net::SocketAddr;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 /// Settings of [`PlantNode`].
@@ -195,7 +195,10 @@ impl PlantNode {
         let mut server = RsiServer::new(server_settings)?;
         let clock = WallClock::new();
         let mut recorder = match &st.record {
-            Some(p) => Some(CsvRecorder::create(p, &PLANT_RECORD_COLUMNS, st.recorder)?),
+            Some(p) => Some(
+                CsvRecorder::create(p, &PLANT_RECORD_COLUMNS, st.recorder)
+                    .map_err(|cause| record_error(p, "creating the recording", cause))?,
+            ),
             None => None,
         };
         // Wait for the hello.
@@ -213,8 +216,7 @@ impl PlantNode {
 
         let realtime = matches!(st.pacing, Pacing::RealTime);
         let cycle = server_settings.cycle;
-        let mut jitter =
-            CycleJitter::with_capacity(if realtime { st.max_cycles as usize } else { 0 });
+        let mut jitter = CycleJitter::with_capacity(if realtime { st.max_cycles } else { 0 });
         let mut overruns = 0;
         let mut stop = None;
         let mut cycles = 0u64;
@@ -242,7 +244,13 @@ impl PlantNode {
             let control = plant.apply(&outcome);
             if let Some(r) = recorder.as_mut() {
                 fill_row(&mut row, &outcome, &state.position_actual, status);
-                r.row(&row)?;
+                r.row(&row).map_err(|cause| {
+                    record_error(
+                        st.record.as_deref().unwrap_or(Path::new("")),
+                        "writing the recording",
+                        cause,
+                    )
+                })?;
             }
             if control == ServerControl::Finish {
                 break;
@@ -260,7 +268,13 @@ impl PlantNode {
             }
         }
         if let Some(r) = recorder.as_mut() {
-            r.flush()?;
+            r.flush().map_err(|cause| {
+                record_error(
+                    st.record.as_deref().unwrap_or(Path::new("")),
+                    "writing the recording",
+                    cause,
+                )
+            })?;
         }
         Ok(PlantReport {
             cycles,
@@ -318,4 +332,12 @@ fn fill_row(row: &mut [f64; 23], o: &CycleOutcome, q: &[f64; AXIS_COUNT], status
         None => row[14..22].fill(f64::NAN),
     }
     row[22] = f64::from(status.code());
+}
+
+fn record_error(path: &Path, operation: &'static str, cause: std::io::Error) -> NodeError {
+    NodeError::Record {
+        path: path.to_path_buf(),
+        operation,
+        cause,
+    }
 }

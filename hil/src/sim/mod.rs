@@ -3,6 +3,7 @@
 pub mod dummy_nodes;
 pub mod impairments;
 pub mod motion_pair;
+pub mod receiver_check;
 pub mod seeded_rng;
 pub mod virtual_network;
 

@@ -151,7 +151,7 @@ impl MotionPair {
         let mut replies: VecDeque<(Duration, RobMessage)> = VecDeque::new();
         let mut next_tick: Option<Duration> = None;
         let mut next_intrusion = st.intruder.as_ref().map(|i| i.every);
-        let mut outcomes = Vec::with_capacity(st.max_cycles as usize);
+        let mut outcomes = Vec::with_capacity(crate::preallocation::preallocation(st.max_cycles));
         let mut stop = None;
         let mut finished = false;
         let mut reference = Reference::with_capacity(MAX_HORIZON);
