@@ -115,3 +115,22 @@ fn plant_record_into_a_missing_directory_names_file_operation_and_cause_once() {
     );
     assert!(!stderr.contains("socket"), "{stderr}");
 }
+
+#[test]
+fn identify_line_count_0_is_refused_before_the_session() {
+    // Was refused only after the whole closed-loop session (39 s).
+    let out_dir =
+        std::env::temp_dir().join(format!("cuebench-bad-input-id-{}", std::process::id()));
+    refused(
+        &[
+            "identify",
+            "--axis",
+            "y",
+            "--line-count",
+            "0",
+            "--out",
+            out_dir.to_str().unwrap(),
+        ],
+        "--line-count must be ≥ 1, got 0",
+    );
+}
