@@ -292,10 +292,11 @@ impl MpmcaNode {
             reference_decode_errors,
             reference_timeouts,
             invalid_corrections,
+            // A dead vehicle is the cause even if the plant left during the washout.
             end: match death {
-                Some(d) if !lost => MpmcaEnd::VehicleDead(d),
-                _ if lost => MpmcaEnd::PlantGone,
-                _ => MpmcaEnd::MaxCycles,
+                Some(d) => MpmcaEnd::VehicleDead(d),
+                None if lost => MpmcaEnd::PlantGone,
+                None => MpmcaEnd::MaxCycles,
             },
         })
     }
