@@ -14,8 +14,8 @@ pub struct Args {
     /// Print JSON instead of the table.
     #[arg(long)]
     json: bool,
-    /// Session length per run, s (default: the scenarios' 30 s, three doublets).
-    #[arg(long)]
+    /// Session length per run, s, in (0, 86400] (default: the scenarios' 30 s, three doublets).
+    #[arg(long, allow_negative_numbers = true)]
     duration: Option<f64>,
     /// Axes to run (default all three).
     #[arg(long, value_delimiter = ',', default_value = "x,y,z")]

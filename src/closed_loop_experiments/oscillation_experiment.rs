@@ -24,9 +24,8 @@ impl OscillationSettings {
     /// Checks the axes and the session length; the axes with their force channels.
     pub fn validate(&self) -> anyhow::Result<Vec<(char, usize)>> {
         if let Some(d) = self.duration {
-            if !(d.is_finite() && d > 0.0 && d <= 86_400.0) {
-                bail!("the session length must be in (0, 86400] s, got {d}");
-            }
+            crate::scenario::limits::check_duration(d)
+                .map_err(|m| anyhow::anyhow!("the session length {m}"))?;
         }
         self.axes
             .iter()

@@ -4,6 +4,7 @@
 
 mod consistency;
 mod deep_merge;
+pub mod limits;
 #[allow(clippy::module_inception)]
 mod scenario;
 mod scenario_error;
