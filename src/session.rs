@@ -183,14 +183,20 @@ pub fn run_session(
     });
     let mut client = build_controller(scenario, &parts, start, sink)?;
 
+    // Robot-initiated, as on the real machine: the MPMCA binds and waits, the plant sends its
+    // first state to it.
     let loopback = SocketAddr::from(([127, 0, 0, 1], 0));
-    let plant_node = PlantNode::bind(plant_node_settings(loopback, dt, cycles, realtime))
-        .context("binding the plant node")?;
-    let plant_addr = plant_node.local_addr()?;
-    let mpmca_node = MpmcaNode::bind(mpmca_node_settings(
-        loopback, plant_addr, loopback, realtime,
+    let mpmca_node = MpmcaNode::bind(mpmca_node_settings(loopback, None, loopback, realtime))
+        .context("binding the MPMCA node")?;
+    let sensor = mpmca_node.motion_addr()?;
+    let plant_node = PlantNode::bind(plant_node_settings(
+        loopback,
+        Some(sensor),
+        dt,
+        cycles,
+        realtime,
     ))
-    .context("binding the MPMCA node")?;
+    .context("binding the plant node")?;
     let reference_addr = mpmca_node
         .reference_addr()?
         .context("the MPMCA node has no reference socket")?;
@@ -273,17 +279,22 @@ pub fn build_vehicle_source(
 /// In lockstep, the longest a node waits for its peer's next message before it gives up.
 pub const LOCKSTEP_PATIENCE: Duration = Duration::from_secs(60);
 
-/// Plant node settings: cycles of `dt` s, lockstep (5 s guard against a dead peer) or real
-/// time (reply deadline = one cycle).
+/// Plant node settings: cycles of `dt` s, lockstep ([`LOCKSTEP_PATIENCE`] guard against a
+/// dead peer) or real time (reply deadline = one cycle, on the robot's clock). `local` is the
+/// motion socket's address. `sensor` `Some`: robot-initiated, the first state goes to the
+/// sensor there (what a KRC does, and what `run` and `regress` use); `None`: the legacy hello
+/// mode, listening at `local`.
 pub fn plant_node_settings(
-    listen: SocketAddr,
+    local: SocketAddr,
+    sensor: Option<SocketAddr>,
     dt: f64,
     cycles: u64,
     realtime: bool,
 ) -> PlantNodeSettings {
     let cycle = Duration::from_secs_f64(dt);
     PlantNodeSettings {
-        listen,
+        listen: local,
+        sensor,
         server: ServerSettings {
             cycle,
             reply_deadline: cycle,
@@ -322,11 +333,13 @@ pub fn motion_bind_address(peer: SocketAddr) -> SocketAddr {
     }
 }
 
-/// MPMCA node settings: talks to the plant at `plant`, listens for references at
-/// `reference_listen` (pull in lockstep, push in real time).
+/// MPMCA node settings: the motion socket at `bind`; `plant` `None`: robot-initiated (wait
+/// at `bind` for the robot's first `<Rob>`, as facing the real machine); `Some`: the legacy
+/// hello mode towards the plant there. References are received at `reference_listen` (pull
+/// in lockstep, push in real time).
 pub fn mpmca_node_settings(
     bind: SocketAddr,
-    plant: SocketAddr,
+    plant: Option<SocketAddr>,
     reference_listen: SocketAddr,
     realtime: bool,
 ) -> MpmcaNodeSettings {
@@ -334,7 +347,7 @@ pub fn mpmca_node_settings(
     MpmcaNodeSettings {
         bind,
         client: ClientSettings {
-            peer: Some(plant),
+            peer: plant,
             // Lockstep: the session is lost only after LOCKSTEP_PATIENCE without a state. The
             // default (1 s) counts from the last state received, so one controller cycle
             // slower than 1 s (a non-converging MPMCA solve in a debug build) ended the

@@ -1,11 +1,11 @@
 //! End-to-end closed-loop identification: `cuebench identify` excites the lateral axis
 //! (vehicle sum of sines → MPMCA without OM → emulated plant over loopback UDP) in process, and
-//! `cuebench identify --cms ADDR` does the same against the emulator served over RSI by
-//! `cuebench plant` (a second process on a loopback port). A short experiment (1.5 s period,
-//! 8 lines, one lead-in + two analysed periods, 4.5 s simulated) keeps it within the test
-//! budget. Also the error when nothing listens at ADDR.
+//! `cuebench identify --rsi-listen ADDR` does the same against the emulator served over RSI by
+//! `cuebench plant --sensor ADDR` (a second process, robot-initiated as a real KRC: identify
+//! binds and waits, the plant sends first). A short experiment (1.5 s period, 8 lines, one
+//! lead-in + two analysed periods, 4.5 s simulated) keeps it within the test budget. Also the
+//! errors when no robot sends to ADDR, and (legacy hello mode) when nothing listens at ADDR.
 
-use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
@@ -69,32 +69,29 @@ fn assert_lateral_fit(v: &serde_json::Value) -> &serde_json::Value {
     a
 }
 
-/// `cuebench plant` on an ephemeral loopback port, and the address it printed.
-fn start_plant(cycles: u64) -> (Child, String) {
+/// A loopback address that was bound and released: free, nothing sends from or to it.
+fn free_loopback_address() -> String {
+    std::net::UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .to_string()
+}
+
+/// `cuebench plant --sensor ADDR` (robot-initiated, lockstep: it repeats its first state
+/// until the sensor at ADDR answers).
+fn start_plant(sensor: &str, cycles: u64) -> Child {
     let mut plant = cuebench()
-        .args([
-            "plant",
-            "--listen",
-            "127.0.0.1:0",
-            "--scenario",
-            "sum-of-sines-fy",
-        ])
+        .args(["plant", "--sensor", sensor, "--scenario", "sum-of-sines-fy"])
         .args(["--cycles", &cycles.to_string()])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .expect("start cuebench plant");
-    let mut line = String::new();
-    let mut stderr = BufReader::new(plant.stderr.take().unwrap());
-    stderr.read_line(&mut line).unwrap();
-    // Keep reading, so a later message on the plant's stderr never meets a closed pipe.
+    let mut stderr = plant.stderr.take().unwrap();
+    // Keep reading, so a message on the plant's stderr never meets a closed pipe.
     std::thread::spawn(move || std::io::copy(&mut stderr, &mut std::io::sink()));
-    let addr = line
-        .trim()
-        .strip_prefix("plant: listening on ")
-        .unwrap_or_else(|| panic!("plant said {line:?}"))
-        .to_string();
-    (plant, addr)
+    plant
 }
 
 fn json(out: &Output) -> serde_json::Value {
@@ -110,9 +107,17 @@ fn json(out: &Output) -> serde_json::Value {
 fn lateral_identification_finds_the_mount_mode_in_process_and_remotely_alike() {
     let dir = std::env::temp_dir().join(format!("cuebench-idrm-{}", std::process::id()));
     // 3 × 125 analysed cycles + the 8-cycle margin for f^m's lag (what identify prints and
-    // asks for; identify_remote.rs `remote_cycles`).
-    let (plant, addr) = start_plant(383);
-    let remote = identify(&dir.join("remote"), &["--cms", &addr]);
+    // asks for; identify_remote.rs `remote_cycles`). identify binds first, as a sensor PC
+    // does; the plant then sends to it.
+    let addr = free_loopback_address();
+    let remote = identify_command(&dir.join("remote"), &["--rsi-listen", &addr])
+        .arg("--json")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run cuebench identify --rsi-listen");
+    let plant = start_plant(&addr, 383);
+    let remote = remote.wait_with_output().unwrap();
     let plant = plant.wait_with_output().unwrap();
     let v = json(&remote);
     let plant_out = String::from_utf8_lossy(&plant.stdout);
@@ -126,6 +131,7 @@ fn lateral_identification_finds_the_mount_mode_in_process_and_remotely_alike() {
     // The endpoint's mount is unknown to identify: no comparison, and the report says so.
     assert!(a.get("mount").is_none(), "{a}");
     assert_eq!(v["endpoint"]["address"], addr.as_str());
+    assert_eq!(v["endpoint"]["handshake"], "rsi_listen");
     assert_eq!(v["endpoint"]["clock"], "lockstep");
     assert!(v["endpoint"]["mount"].as_str().unwrap().contains("unknown"));
     // f^m shifted by 1 protocol cycle + 48 ms / 12 ms of transport delay, as run_session does.
@@ -139,47 +145,69 @@ fn lateral_identification_finds_the_mount_mode_in_process_and_remotely_alike() {
     // In process the mount is known: the report compares against it.
     assert_eq!(b["mount"]["configured"]["frequency_rad_s"], 21.1);
     for key in ["coefficients", "poles", "zeros", "cost_eq11", "lines"] {
-        assert_eq!(a[key], b[key], "{key} differs between --cms and in process");
+        assert_eq!(
+            a[key], b[key],
+            "{key} differs between --rsi-listen and in process"
+        );
     }
     assert_eq!(b["alignment"], a["alignment"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
-fn nothing_listening_at_the_address_is_a_clear_error_within_the_connect_timeout() {
-    // A loopback port that was bound and released: nothing answers there.
-    let addr = std::net::UdpSocket::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .to_string();
-    let dir = std::env::temp_dir().join(format!("cuebench-idrm-none-{}", std::process::id()));
-    let mut child = identify_command(&dir, &["--cms", &addr])
+/// Runs `identify` with `extra` until it exits (a hang guard of 60 s, not a speed
+/// measurement) and returns its stderr, checking it failed without a panic and left no run
+/// folder.
+fn failing_identify(name: &str, extra: &[&str]) -> String {
+    let dir = std::env::temp_dir().join(format!("cuebench-idrm-{name}-{}", std::process::id()));
+    let mut child = identify_command(&dir, extra)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .expect("run cuebench identify");
-    // A hang guard, not a speed measurement: the default connect timeout is 5 s; before it
-    // existed the MPMCA node said hello forever.
     let t0 = Instant::now();
     while child.try_wait().unwrap().is_none() {
         if t0.elapsed() > Duration::from_secs(60) {
             let _ = child.kill();
-            panic!("identify --cms {addr} still waiting after 60 s");
+            panic!("identify {extra:?} still waiting after 60 s");
         }
         std::thread::sleep(Duration::from_millis(50));
     }
     let out = child.wait_with_output().unwrap();
     assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(!err.contains("panicked"), "{err}");
+    let left: Vec<_> = std::fs::read_dir(&dir).map_or(Vec::new(), |d| d.collect());
+    assert!(left.is_empty(), "{left:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+    err
+}
+
+#[test]
+fn no_robot_sending_to_the_listen_address_is_a_clear_error_within_the_timeout() {
+    let addr = free_loopback_address();
+    let err = failing_identify(
+        "norobot",
+        &["--rsi-listen", &addr, "--connect-timeout-s", "1"],
+    );
+    // The message names the flag, the address, the wait and what to start.
+    assert!(
+        err.contains(&format!("--rsi-listen {addr}"))
+            && err.contains("no <Rob> from a robot within 1.0 s")
+            && err.contains("cuebench plant --sensor"),
+        "{err}"
+    );
+}
+
+#[test]
+fn nothing_listening_at_the_address_is_a_clear_error_within_the_connect_timeout() {
+    // Legacy hello mode. A loopback port that was bound and released: nothing answers there.
+    // The default connect timeout after the first hello is 5 s; before it existed the MPMCA
+    // node said hello forever.
+    let addr = free_loopback_address();
+    let err = failing_identify("none", &["--cms", &addr]);
     assert!(
         err.contains(&format!("--cms {addr}"))
             && err.contains("no RSI state from the endpoint within 5.0 s"),
         "{err}"
     );
-    assert!(!err.contains("panicked"), "{err}");
-    // A failed run leaves no run folder behind.
-    let left: Vec<_> = std::fs::read_dir(&dir).map_or(Vec::new(), |d| d.collect());
-    assert!(left.is_empty(), "{left:?}");
-    let _ = std::fs::remove_dir_all(&dir);
 }

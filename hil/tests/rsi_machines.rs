@@ -26,6 +26,7 @@ fn sen(ipoc: u64, value: f64) -> Vec<u8> {
             position: [value; 8],
             ..Correction::default()
         },
+        stop: false,
     };
     let mut buf = [0u8; 4096];
     let n = m.encode(&mut buf).unwrap();

@@ -49,10 +49,10 @@ fn five_percent_loss_and_2ms_jitter_keep_the_session_running_with_exact_counts()
     assert_eq!(r.server.fresh + r.server.late, 5000);
     assert_eq!(plant.fresh, r.server.fresh);
     // One-way delay ≤ 1 + 2 ms, compute 1 ms: a delivered reply is never past the 12 ms
-    // deadline, so each late cycle is exactly one lost state or lost reply. Lost hellos are
-    // the hellos beyond the first delivered one.
-    let lost_hellos = r.client.hellos - 1;
-    assert_eq!(r.server.late, r.network.lost - lost_hellos);
+    // deadline, so each late cycle is exactly one lost state or lost reply. Robot-initiated:
+    // the plant sends first, the controller never says hello.
+    assert_eq!(r.client.hellos, 0);
+    assert_eq!(r.server.late, r.network.lost);
     // Expected late share 1 − 0.95² = 9.75 % → 487.5 ± 21 (binomial σ); allow ±5σ.
     assert!(
         (380..=600).contains(&r.server.late),
@@ -115,6 +115,7 @@ fn garbage_and_valid_looking_datagrams_from_a_third_port_are_dropped_and_counted
             position: [1.0; 8],
             ..Correction::default()
         },
+        stop: false,
     };
     let n = fake.encode(&mut buf).unwrap();
     let settings = PairSettings {

@@ -77,6 +77,9 @@ fn sample_state() -> RobMessage {
             cartesian_actual: [
                 1.912_345, 0.512_345, 2.412_345, 0.123_45, -0.023_45, 3.012_345,
             ],
+            cartesian_setpoint: [
+                1.912_445, 0.512_245, 2.412_445, 0.123_46, -0.023_44, 3.012_335,
+            ],
             imu: Some(ImuSample {
                 specific_force: [0.123_456, -0.234_567, 9.812_345],
                 angular_rate: [0.012_345, -0.023_456, 0.034_567],
@@ -103,6 +106,7 @@ fn sample_correction() -> SenMessage {
             velocity: Some(c.map(|v| v * 10.0)),
             acceleration: Some(c.map(|v| v * 100.0)),
         },
+        stop: false,
     }
 }
 

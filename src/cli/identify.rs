@@ -5,14 +5,15 @@
 //! Without `--from-csv` it excites each axis closed loop through the MPMCA (the experiment and
 //! the analysis of its record in `identify_experiment.rs`), against the in-process emulator
 //! (`identify_closed_loop.rs`, poles compared with the configured mount modes) or, with
-//! `--cms ADDR`, against a remote RSI endpoint (`identify_remote.rs`, mount unknown); with
+//! `--rsi-listen ADDR` (legacy `--cms ADDR`), against a remote RSI endpoint
+//! (`identify_remote.rs`, mount unknown); with
 //! `--from-csv` it reads a recording (format in `identify_csv.rs`). All call
 //! `models::identification::identify_axis`.
 
 use super::identify_closed_loop::{identify_closed_loop, ClosedLoopAxis, MeasuredAlignment};
 use super::identify_csv::{read_recording, AxisRecord, AxisRequest, Recording};
 use super::identify_experiment::ClosedLoopSettings;
-use super::identify_remote::{identify_remote, EndpointClock, RemoteSettings};
+use super::identify_remote::{identify_remote, EndpointClock, Handshake, RemoteSettings};
 use anyhow::{bail, Context};
 use cuebench::plot::{bode, BodeCurve};
 use models::identification::{
@@ -49,22 +50,29 @@ pub struct Args {
     /// `identify-<timestamp>/` under DIR, default `runs`).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
-    /// Excite the RSI endpoint at ADDR (host:port: a `cuebench plant`, or the real machine)
-    /// instead of the in-process emulator: this process runs the MPMCA as its controller and
-    /// the vehicle. One RSI session per axis: give --axis x, y or z. Lockstep unless
-    /// --realtime: every cycle waits for its solve, so against a lockstep
-    /// `cuebench plant --scenario sum-of-sines-f<axis> --cycles N` (N is printed at the start)
-    /// the run is deterministic and gives the in-process result. The endpoint's mount is
-    /// unknown: the report has no comparison with a configured mode.
+    /// Excite the RSI endpoint that sends to ADDR (host:port, the address a real robot's RSI
+    /// configuration names; our emulator: `cuebench plant --sensor ADDR`) instead of the
+    /// in-process emulator: this process binds ADDR, waits for the robot's first `<Rob>` and
+    /// runs the MPMCA as its controller and the vehicle. One RSI session per axis: give
+    /// --axis x, y or z. Lockstep unless --realtime: every cycle waits for its solve, so
+    /// against a lockstep `cuebench plant --sensor ADDR --scenario sum-of-sines-f<axis>
+    /// --cycles N` (N is printed at the start) the run is deterministic and gives the
+    /// in-process result. The endpoint's mount is unknown: the report has no comparison with
+    /// a configured mode.
+    #[arg(long, value_name = "ADDR", conflicts_with = "cms")]
+    rsi_listen: Option<String>,
+    /// Legacy hello mode: as --rsi-listen, but say hello to the plant at ADDR
+    /// (`cuebench plant --listen ADDR`).
     #[arg(long, value_name = "ADDR")]
     cms: Option<String>,
-    /// With --cms: the endpoint paces the cycles on its clock (real machine,
+    /// With --rsi-listen or --cms: the endpoint paces the cycles on its clock (real machine,
     /// `cuebench plant --realtime`); each solve gets 0.8 of a cycle.
     #[arg(long)]
     realtime: bool,
-    /// With --cms: longest wait for the endpoint's first state, s.
-    #[arg(long, default_value_t = 5.0)]
-    connect_timeout_s: f64,
+    /// With --rsi-listen or --cms: longest wait for the endpoint's first state, s (default
+    /// 60 s listening, 5 s after the first hello).
+    #[arg(long)]
+    connect_timeout_s: Option<f64>,
     /// Closed loop: period of the multisine, s, rounded to whole 12 ms cycles (default: the
     /// scenario's, 20 s).
     #[arg(long)]
@@ -116,6 +124,7 @@ struct Report {
 #[derive(serde::Serialize)]
 struct EndpointReport {
     address: String,
+    handshake: Handshake,
     clock: EndpointClock,
     /// Why there is no `mount` comparison.
     mount: &'static str,
@@ -172,11 +181,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let Some(path) = args.from_csv.as_deref() else {
         return run_closed_loop(&args);
     };
-    if args.cms.is_some() {
-        bail!("--cms and --from-csv exclude each other");
+    if args.cms.is_some() || args.rsi_listen.is_some() {
+        bail!("--rsi-listen/--cms and --from-csv exclude each other");
     }
     if args.realtime {
-        bail!("--realtime applies to --cms only");
+        bail!("--realtime applies to --rsi-listen and --cms only");
     }
     if !(args.line_threshold > 0.0 && args.line_threshold < 1.0) {
         bail!(
@@ -247,29 +256,45 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The remote endpoint of `--cms`, checked (`None`: the in-process emulator).
+/// The remote endpoint of `--rsi-listen` or `--cms`, checked (`None`: the in-process
+/// emulator).
 fn remote_settings(args: &Args) -> anyhow::Result<Option<RemoteSettings>> {
-    let Some(address) = &args.cms else {
-        if args.realtime {
-            bail!("--realtime applies to --cms only (the in-process emulator runs in lockstep)");
+    let (address, handshake) = match (&args.rsi_listen, &args.cms) {
+        (Some(a), _) => (a, Handshake::RsiListen),
+        (None, Some(a)) => (a, Handshake::Hello),
+        (None, None) => {
+            if args.realtime {
+                bail!(
+                    "--realtime applies to --rsi-listen and --cms only (the in-process \
+                     emulator runs in lockstep)"
+                );
+            }
+            if args.measured_delay_s.is_some() {
+                bail!(
+                    "--measured-delay-s applies to --rsi-listen, --cms and --from-csv only \
+                     (the in-process session aligns f^m itself)"
+                );
+            }
+            if args.connect_timeout_s.is_some() {
+                bail!("--connect-timeout-s applies to --rsi-listen and --cms only");
+            }
+            return Ok(None);
         }
-        if args.measured_delay_s.is_some() {
-            bail!(
-                "--measured-delay-s applies to --cms and --from-csv only (the in-process \
-                 session aligns f^m itself)"
-            );
-        }
-        return Ok(None);
     };
+    let flag = handshake.flag();
     if args.axis == AxisArg::All {
-        bail!("--cms {address}: one RSI session identifies one axis; give --axis x, y or z");
+        bail!("{flag} {address}: one RSI session identifies one axis; give --axis x, y or z");
     }
-    let t = args.connect_timeout_s;
+    let t = args.connect_timeout_s.unwrap_or(match handshake {
+        Handshake::RsiListen => 60.0,
+        Handshake::Hello => 5.0,
+    });
     if !(t.is_finite() && t > 0.0 && t <= 3600.0) {
         bail!("--connect-timeout-s must lie in (0, 3600] s, got {t}");
     }
     Ok(Some(RemoteSettings {
         address: address.clone(),
+        handshake,
         connect_timeout: std::time::Duration::from_secs_f64(t),
         measured_delay_s: args.measured_delay_s,
         clock: if args.realtime {
@@ -324,10 +349,14 @@ fn run_closed_loop(args: &Args) -> anyhow::Result<()> {
                     EndpointClock::Lockstep => "lockstep",
                     EndpointClock::RealTime => "real time",
                 };
+                let emulator = match remote.handshake {
+                    Handshake::RsiListen => format!("--sensor {}", remote.address),
+                    Handshake::Hello => format!("--listen {}", remote.address),
+                };
                 eprintln!(
                     "identify f{axis}: sum-of-sines session, MPMCA without OM against the RSI \
-                     endpoint {} ({clock}), {cycles} cycles (a lockstep emulator: cuebench \
-                     plant --scenario sum-of-sines-f{axis} --cycles {cycles})",
+                     endpoint at {} ({clock}), {cycles} cycles (a lockstep emulator: cuebench \
+                     plant {emulator} --scenario sum-of-sines-f{axis} --cycles {cycles})",
                     remote.address
                 );
                 identify_remote(axis, &settings, remote, progress)?
@@ -363,6 +392,7 @@ fn run_closed_loop(args: &Args) -> anyhow::Result<()> {
         plots: Vec::new(),
         endpoint: remote.as_ref().map(|r| EndpointReport {
             address: r.address.clone(),
+            handshake: r.handshake,
             clock: r.clock,
             mount: UNKNOWN_MOUNT,
         }),

@@ -1,9 +1,11 @@
-//! `cuebench identify --cms ADDR`: the axis's experiment (`identify_experiment.rs`) against a
-//! remote RSI endpoint (`cuebench plant`, or the real machine) instead of the in-process plant.
-//! This process is the endpoint's controller: the MPMCA node (`hil::runtime::MpmcaNode` with
-//! `cuebench::nodes::CueingClient`, as `cuebench mpmca`) says hello to ADDR and answers its
-//! states, and pulls its references from the vehicle node in a thread of this process on
-//! loopback, so the references follow the endpoint's clock (IPOC).
+//! `cuebench identify --rsi-listen ADDR` (or the legacy `--cms ADDR`): the axis's experiment
+//! (`identify_experiment.rs`) against a remote RSI endpoint (`cuebench plant --sensor ADDR`,
+//! or the real machine) instead of the in-process plant. This process is the endpoint's
+//! controller: the MPMCA node (`hil::runtime::MpmcaNode` with `cuebench::nodes::CueingClient`,
+//! as `cuebench mpmca`) binds ADDR and waits for the robot's first `<Rob>` (robot-initiated,
+//! as on the real machine; with `--cms` it says hello to ADDR instead) and answers its states,
+//! and pulls its references from the vehicle node in a thread of this process on loopback, so
+//! the references follow the endpoint's clock (IPOC).
 //!
 //! Alignment: the IMU sample of the motion commanded in cycle k arrives with the state of cycle
 //! k + 1 + d/dt, where d is the endpoint's delay between command and measurement (the
@@ -42,12 +44,36 @@ pub enum EndpointClock {
     RealTime,
 }
 
+/// How the motion channel meets the endpoint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Handshake {
+    /// `--rsi-listen ADDR`: bind ADDR and wait for the robot's first `<Rob>`, as facing a real
+    /// KRC (whose RSI configuration names ADDR; our emulator: `cuebench plant --sensor ADDR`).
+    RsiListen,
+    /// `--cms ADDR`: the legacy hello mode, towards `cuebench plant --listen ADDR`.
+    Hello,
+}
+
+impl Handshake {
+    /// The command-line flag, for messages.
+    pub fn flag(self) -> &'static str {
+        match self {
+            Handshake::RsiListen => "--rsi-listen",
+            Handshake::Hello => "--cms",
+        }
+    }
+}
+
 /// How to reach the remote endpoint and what is known about it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RemoteSettings {
-    /// The endpoint's RSI address as given (`host:port`).
+    /// The RSI address as given (`host:port`): where to listen, or (hello) the endpoint's.
     pub address: String,
-    /// Longest wait for the endpoint's first state after the first hello. CLI default 5 s.
+    /// Listen for the robot (default) or say hello to it.
+    pub handshake: Handshake,
+    /// Longest wait for the endpoint's first state. CLI default 60 s listening, 5 s after the
+    /// first hello.
     pub connect_timeout: Duration,
     /// Delay of the endpoint's measured f^m behind the command beyond the protocol's one cycle,
     /// s (≥ 0). `None`: the scenario's `[plant] transport_delay_s` (0.048 s by default), which
@@ -57,14 +83,15 @@ pub struct RemoteSettings {
     pub clock: EndpointClock,
 }
 
-/// The endpoint's first resolved address, or an error naming the address and the reason.
-pub fn resolve_endpoint(address: &str) -> anyhow::Result<SocketAddr> {
+/// The first resolved address of `address` given with `flag`, or an error naming both and
+/// the reason.
+pub fn resolve_endpoint(flag: &str, address: &str) -> anyhow::Result<SocketAddr> {
     let mut found = address
         .to_socket_addrs()
-        .with_context(|| format!("--cms {address}: not an RSI address (host:port)"))?;
+        .with_context(|| format!("{flag} {address}: not an RSI address (host:port)"))?;
     found
         .next()
-        .with_context(|| format!("--cms {address}: the name resolves to no address"))
+        .with_context(|| format!("{flag} {address}: the name resolves to no address"))
 }
 
 /// The cycles the remote session of `experiment` needs with f^m `lag_cycles` behind: the
@@ -104,7 +131,7 @@ fn plan(
     settings: &ClosedLoopSettings,
     remote: &RemoteSettings,
 ) -> anyhow::Result<RemotePlan> {
-    let peer = resolve_endpoint(&remote.address)?;
+    let peer = resolve_endpoint(remote.handshake.flag(), &remote.address)?;
     let mut experiment = AxisExperiment::new(axis, settings)?;
     if remote.clock == EndpointClock::RealTime {
         // The controller's solve budget (0.8 cycle) follows the scenario's clock.
@@ -144,6 +171,7 @@ pub fn identify_remote(
     progress: Box<dyn Fn(u64, u64) + Send>,
 ) -> anyhow::Result<ClosedLoopAxis> {
     let address = &remote.address;
+    let flag = remote.handshake.flag();
     let RemotePlan {
         peer,
         experiment,
@@ -169,14 +197,19 @@ pub fn identify_remote(
     let mut client = build_controller(scenario, &parts, neutral_position(&parts.mpc), sink)?;
     let loopback = SocketAddr::from(([127, 0, 0, 1], 0));
     // References are always pulled by plant time from the vehicle here, in either clock.
-    let mut node_settings = mpmca_node_settings(motion_bind_address(peer), peer, loopback, false);
+    let mut node_settings = match remote.handshake {
+        Handshake::RsiListen => mpmca_node_settings(peer, None, loopback, false),
+        Handshake::Hello => {
+            mpmca_node_settings(motion_bind_address(peer), Some(peer), loopback, false)
+        }
+    };
     if realtime {
         node_settings.client.idle_timeout = ClientSettings::default().idle_timeout;
     }
     node_settings.connect_timeout = Some(remote.connect_timeout);
     node_settings.max_cycles = Some(cycles);
     let node = MpmcaNode::bind(node_settings)
-        .with_context(|| format!("--cms {address}: binding the MPMCA node's sockets"))?;
+        .with_context(|| format!("{flag} {address}: binding the MPMCA node's sockets"))?;
     let reference_addr = node
         .reference_addr()
         .context("the MPMCA node's reference socket")?
@@ -197,7 +230,14 @@ pub fn identify_remote(
              controller)",
             t.as_secs_f64()
         ),
-        e => anyhow::anyhow!("--cms {address} ({peer}): {e}"),
+        NodeError::NoRobot { listen, waited } => anyhow::anyhow!(
+            "--rsi-listen {address} ({listen}): no <Rob> from a robot within {:.1} s (start \
+             `cuebench plant --sensor {listen} --scenario {} --cycles {cycles}`, or the \
+             robot's RSI program with this address in its configuration)",
+            waited.as_secs_f64(),
+            scenario.name
+        ),
+        e => anyhow::anyhow!("{flag} {address} ({peer}): {e}"),
     })?;
     let wall_time_s = t0.elapsed().as_secs_f64();
     drop(client);
@@ -207,7 +247,7 @@ pub fn identify_remote(
         .map_err(|_| anyhow::anyhow!("records poisoned"))?;
     if report.reference_timeouts > 0 {
         bail!(
-            "--cms {address}: {} cycles went without their reference from the vehicle node",
+            "{flag} {address}: {} cycles went without their reference from the vehicle node",
             report.reference_timeouts
         );
     }
@@ -223,7 +263,7 @@ pub fn identify_remote(
             format!("a lockstep `cuebench plant` needs --cycles {cycles} or more")
         };
         bail!(
-            "--cms {address}: the endpoint ended the session after {} of {cycles} cycles \
+            "{flag} {address}: the endpoint ended the session after {} of {cycles} cycles \
              ({needed} needed); {hint}",
             records.len()
         );
@@ -277,12 +317,15 @@ mod tests {
 
     #[test]
     fn a_bad_address_is_an_error_naming_it() {
-        let e = resolve_endpoint("no-port-here").unwrap_err();
-        assert!(format!("{e:#}").contains("--cms no-port-here"), "{e:#}");
-        let e = resolve_endpoint("127.0.0.1:99999").unwrap_err();
-        assert!(format!("{e:#}").contains("127.0.0.1:99999"), "{e:#}");
+        let e = resolve_endpoint("--rsi-listen", "no-port-here").unwrap_err();
+        assert!(
+            format!("{e:#}").contains("--rsi-listen no-port-here"),
+            "{e:#}"
+        );
+        let e = resolve_endpoint("--cms", "127.0.0.1:99999").unwrap_err();
+        assert!(format!("{e:#}").contains("--cms 127.0.0.1:99999"), "{e:#}");
         assert_eq!(
-            resolve_endpoint("127.0.0.1:49152").unwrap(),
+            resolve_endpoint("--cms", "127.0.0.1:49152").unwrap(),
             SocketAddr::from(([127, 0, 0, 1], 49152))
         );
     }

@@ -1,11 +1,15 @@
-//! `cuebench mpmca --cms ADDR --reference ADDR`: the motion-cueing controller as its own
-//! process. It says hello to the plant (or the real machine) at `--cms`, listens for the
-//! vehicle's references at `--reference`, and optionally streams one CSV row per cycle
-//! (flushed per row, so a killed process leaves a parseable file).
+//! `cuebench mpmca --rsi-listen ADDR --reference ADDR`: the motion-cueing controller as its own
+//! process, the sensor side of RSI. As facing the real machine, it binds `--rsi-listen` (the
+//! address the robot's RSI configuration names) and waits for the robot's first `<Rob>` (our
+//! emulator, `cuebench plant --sensor ADDR`, or a real KRC); it listens for the vehicle's
+//! references at `--reference` and optionally streams one CSV row per cycle (flushed per row,
+//! so a killed process leaves a parseable file). `--cms ADDR` is the legacy hello mode
+//! towards `cuebench plant --listen`.
 
 use std::io::LineWriter;
 use std::net::SocketAddr;
 use std::path::PathBuf;
+use std::time::Duration;
 
 use anyhow::Context;
 use cuebench::run_folder::RecordingWriter;
@@ -17,10 +21,18 @@ use hil::runtime::MpmcaNode;
 
 /// Options of `cuebench mpmca`.
 #[derive(clap::Args)]
+#[command(group(clap::ArgGroup::new("motion").required(true).args(["rsi_listen", "cms"])))]
 pub struct Args {
-    /// The plant (emulator or real CMS) RSI address.
+    /// Bind this address and wait for the robot's first `<Rob>` (the `IP_NUMBER`:`PORT` of
+    /// the robot's RSI Ethernet configuration; the emulator's `plant --sensor`).
     #[arg(long)]
-    pub cms: SocketAddr,
+    pub rsi_listen: Option<SocketAddr>,
+    /// Longest wait for the robot's first `<Rob>` at `--rsi-listen`, s.
+    #[arg(long, default_value_t = 60.0, value_parser = positive_seconds)]
+    pub robot_timeout_s: f64,
+    /// Legacy hello mode: say hello to the plant at this address (`plant --listen`).
+    #[arg(long)]
+    pub cms: Option<SocketAddr>,
     /// Where to listen for the vehicle's references.
     #[arg(long, default_value = "127.0.0.1:49153")]
     pub reference: SocketAddr,
@@ -67,18 +79,38 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     // The controller starts from the neutral pose; the first state message resets it to the
     // plant's measured position.
     let mut client = build_controller(&scenario, &parts, neutral_position(&parts.mpc), sink)?;
-    let settings = mpmca_node_settings(
-        motion_bind_address(args.cms),
-        args.cms,
-        args.reference,
-        args.realtime,
-    );
-    let node = MpmcaNode::bind(settings).context("binding the MPMCA node")?;
-    eprintln!(
-        "mpmca: motion socket {}, references on {}",
-        node.motion_addr()?,
-        args.reference
-    );
+    let settings = match (args.rsi_listen, args.cms) {
+        (Some(listen), _) => {
+            let mut s = mpmca_node_settings(listen, None, args.reference, args.realtime);
+            s.connect_timeout = Some(Duration::from_secs_f64(args.robot_timeout_s));
+            s
+        }
+        (None, Some(cms)) => mpmca_node_settings(
+            motion_bind_address(cms),
+            Some(cms),
+            args.reference,
+            args.realtime,
+        ),
+        (None, None) => anyhow::bail!("give --rsi-listen ADDR (or the legacy --cms ADDR)"),
+    };
+    let node = MpmcaNode::bind(settings)
+        .with_context(|| format!("binding the MPMCA's motion socket {}", settings.bind))?;
+    match args.rsi_listen {
+        Some(_) => eprintln!(
+            "mpmca: waiting for the robot on {}, references on {}",
+            node.motion_addr()?,
+            args.reference
+        ),
+        None => eprintln!(
+            "mpmca: motion socket {} (hello to {}), references on {}",
+            node.motion_addr()?,
+            settings
+                .client
+                .peer
+                .map_or(String::new(), |p| p.to_string()),
+            args.reference
+        ),
+    }
     let report = node.run(&mut client).context("MPMCA node")?;
     println!(
         "mpmca: {} cycles answered; reference timeouts {}; invalid corrections {}",
@@ -87,4 +119,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         report.invalid_corrections
     );
     Ok(())
+}
+
+/// A duration in seconds, finite and > 0.
+fn positive_seconds(text: &str) -> Result<f64, String> {
+    let v: f64 = text
+        .parse()
+        .map_err(|e| format!("`{text}` is not a number: {e}"))?;
+    if !(v.is_finite() && v > 0.0 && v <= 86_400.0) {
+        return Err(format!("`{text}` must be in (0, 86400] s"));
+    }
+    Ok(v)
 }

@@ -1,25 +1,41 @@
-//! `cuebench plant --listen ADDR`: the CMS emulator as its own process, serving the RSI motion
-//! channel to one MPMCA (the first peer that says hello; others are counted and dropped).
+//! `cuebench plant --sensor HOST:PORT`: the CMS emulator as its own process, the robot side of
+//! RSI. As a KRC does, it sends its first state to the sensor address its RSI configuration
+//! names and runs the session on its own clock; the sensor side (`cuebench mpmca
+//! --rsi-listen`, `identify --rsi-listen`, a ROS driver) binds first and waits.
+//! `--listen ADDR` is the legacy hello mode (the plant waits for a `<Sen>` with IPOC 0; not
+//! standard RSI, kept for older bench scripts).
 
-use std::net::SocketAddr;
+use std::net::{SocketAddr, ToSocketAddrs};
 use std::path::PathBuf;
 
 use anyhow::Context;
 use cuebench::nodes::plant_server::ReportRetention;
 use cuebench::scenario::resolve;
-use cuebench::session::{build_plant_server, plant_node_settings, session_cycles, SessionParts};
+use cuebench::session::{
+    build_plant_server, motion_bind_address, plant_node_settings, session_cycles, SessionParts,
+};
+use hil::clock::JitterSummary;
 use hil::runtime::PlantNode;
 
 /// Options of `cuebench plant`.
 #[derive(clap::Args)]
+#[command(group(clap::ArgGroup::new("peer").required(true).args(["sensor", "listen"])))]
 pub struct Args {
-    /// Address to listen on (RSI motion channel).
-    #[arg(long, default_value = "127.0.0.1:49152")]
-    pub listen: SocketAddr,
+    /// The sensor PC's RSI address (HOST:PORT, the `IP_NUMBER` and `PORT` of a KRC's RSI
+    /// Ethernet configuration): the plant sends its first state there, robot-initiated.
+    #[arg(long, value_parser = resolve_address)]
+    pub sensor: Option<SocketAddr>,
+    /// With `--sensor`: the plant's own address (default: an ephemeral port on loopback for a
+    /// loopback sensor, on every interface otherwise).
+    #[arg(long, requires = "sensor")]
+    pub bind: Option<SocketAddr>,
+    /// Legacy hello mode: wait on this address for a controller's hello (`mpmca --cms`).
+    #[arg(long)]
+    pub listen: Option<SocketAddr>,
     /// Scenario (name or TOML file) whose `[plant]` section configures the emulator.
     #[arg(long, default_value = "default")]
     pub scenario: String,
-    /// Pace cycles on the wall clock instead of lockstep.
+    /// Pace cycles on the wall clock (the robot's 12 ms clock) instead of lockstep.
     #[arg(long)]
     pub realtime: bool,
     /// Cycles to run (default: the scenario's duration).
@@ -30,30 +46,83 @@ pub struct Args {
     pub record: Option<PathBuf>,
 }
 
+/// `HOST:PORT` to a socket address (the first IPv4 one, else the first).
+fn resolve_address(text: &str) -> Result<SocketAddr, String> {
+    let all: Vec<SocketAddr> = text
+        .to_socket_addrs()
+        .map_err(|e| format!("`{text}` is not HOST:PORT: {e}"))?
+        .collect();
+    all.iter()
+        .find(|a| a.is_ipv4())
+        .or(all.first())
+        .copied()
+        .ok_or_else(|| format!("`{text}` resolves to no address"))
+}
+
+fn ms(us: f64) -> String {
+    format!("{:.3}", us / 1000.0)
+}
+
+fn summary_ms(s: &JitterSummary) -> String {
+    format!(
+        "p50 {} ms, p99 {} ms, max {} ms over {}",
+        ms(s.p50_us),
+        ms(s.p99_us),
+        ms(s.max_us),
+        s.count
+    )
+}
+
 pub fn run(args: Args) -> anyhow::Result<()> {
     let scenario = resolve(&args.scenario)?;
     let parts = SessionParts::from_scenario(&scenario)?;
     let dt = parts.mpc.cycle_time;
     let cycles = args.cycles.unwrap_or_else(|| session_cycles(&scenario, dt));
     let mut server = build_plant_server(&scenario, &parts, ReportRetention::Newest)?;
-    let mut settings = plant_node_settings(args.listen, dt, cycles, args.realtime);
+    let (local, sensor) = match (args.sensor, args.listen) {
+        (Some(sensor), _) => (
+            args.bind.unwrap_or_else(|| motion_bind_address(sensor)),
+            Some(sensor),
+        ),
+        (None, Some(listen)) => (listen, None),
+        (None, None) => anyhow::bail!("give --sensor HOST:PORT (or the legacy --listen ADDR)"),
+    };
+    let mut settings = plant_node_settings(local, sensor, dt, cycles, args.realtime);
     settings.record = args.record.clone();
-    let node = PlantNode::bind(settings).with_context(|| format!("binding {}", args.listen))?;
-    eprintln!("plant: listening on {}", node.local_addr()?);
+    let node = PlantNode::bind(settings).with_context(|| format!("binding {local}"))?;
+    match sensor {
+        Some(s) => eprintln!(
+            "plant: robot-initiated RSI from {} to the sensor at {s}",
+            node.local_addr()?
+        ),
+        None => eprintln!(
+            "plant: waiting for a hello on {} (legacy mode)",
+            node.local_addr()?
+        ),
+    }
     let report = node.run(&mut server).context("plant node")?;
     let s = server.summary();
     println!(
-        "plant: {} cycles, {} fresh, {} late, {} foreign datagrams, min clearance {:.3} m, stop {}",
+        "plant: {} cycles, {} fresh, {} late, {} stale, {} unknown IPOC, {} foreign, {} \
+         undecodable replies, min clearance {:.3} m, stop {}",
         report.cycles,
         report.server.fresh,
         report.server.late,
+        report.server.stale,
+        report.server.unknown_ipoc,
         report.server.foreign,
+        report.decode_errors.total(),
         s.clearance_min_m,
         s.stop.as_ref().map_or("none".into(), |e| format!("{e:?}"))
     );
-    println!(
-        "plant: cycle jitter {:?}, overruns {}",
-        report.jitter, report.overruns
-    );
+    if args.realtime {
+        println!(
+            "plant: cycle-start lateness {}; period {}; period while stopping {}; overruns {}",
+            summary_ms(&report.jitter),
+            summary_ms(&report.period),
+            summary_ms(&report.period_stopping),
+            report.overruns
+        );
+    }
     Ok(())
 }

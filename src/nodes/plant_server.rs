@@ -8,16 +8,21 @@
 //! previous cycle ([`Plant::position_setpoint`], absolute axis positions): the last accepted
 //! command, or its constant-velocity extrapolation after a late cycle. With `Delay D` they
 //! tell the controller where the plant really is when its own set-point was not taken.
+//! `RIst`/`RSol` carry the flange pose at the measured and the set-point positions
+//! ([`FlangePose`], from the kinematic model), as a KRC reports them.
 
 use hil::rsi::{CycleOutcome, ImuSample, PlantStatus as WireStatus, RobotState};
 use hil::runtime::{MotionServer, ServerControl};
 use models::cms::AxisVector;
 use plant::{AxisCommand, CycleReport, Plant, PlantStatus, RunSummary};
 
+use super::flange_pose::FlangePose;
+
 /// The plant, its start pose and its newest report.
 pub struct PlantServer {
     plant: Plant,
     start: AxisVector,
+    flange: Option<FlangePose>,
     last: Option<CycleReport>,
     /// Rows of every cycle, when asked for (`keep_reports`).
     reports: Option<Vec<CycleReport>>,
@@ -36,9 +41,11 @@ impl PlantServer {
     /// Wraps `plant`; the session's start position is the plant's current position.
     pub fn new(plant: Plant, retention: ReportRetention) -> Self {
         let start = plant.position();
+        let flange = FlangePose::new(plant.cms());
         Self {
             plant,
             start,
+            flange,
             last: None,
             reports: match retention {
                 ReportRetention::Newest => None,
@@ -89,10 +96,13 @@ impl MotionServer for PlantServer {
             ),
             None => (self.plant.position(), None),
         };
+        let setpoint = self.plant.position_setpoint();
         state.position_actual.copy_from_slice(position.as_slice());
-        state
-            .position_setpoint
-            .copy_from_slice(self.plant.position_setpoint().as_slice());
+        state.position_setpoint.copy_from_slice(setpoint.as_slice());
+        if let Some(f) = &mut self.flange {
+            state.cartesian_actual = f.pose(&position);
+            state.cartesian_setpoint = f.pose(&setpoint);
+        }
         state.imu = imu.or(Some(ImuSample {
             specific_force: [0.0, 0.0, models::helicopter::GRAVITY],
             angular_rate: [0.0; 3],

@@ -117,14 +117,22 @@ pub fn run_killed_controller(
 
     let mut server = build_plant_server(scenario, &parts, ReportRetention::All)?;
     let loopback = SocketAddr::from(([127, 0, 0, 1], 0));
-    let mut settings = plant_node_settings(loopback, dt, cycles + STOP_GUARD_CYCLES, false);
+    // Robot-initiated, as `run`: the child binds `sensor_addr` and waits; the plant sends its
+    // first state there (repeated until the child answers, so the start order does not matter).
+    let sensor_addr = free_loopback_port().context("finding a free port")?;
+    let mut settings = plant_node_settings(
+        loopback,
+        Some(sensor_addr),
+        dt,
+        cycles + STOP_GUARD_CYCLES,
+        false,
+    );
     settings.pacing = Pacing::Lockstep {
         reply_timeout: KILL_REPLY_TIMEOUT,
     };
     settings.record = Some(plant_csv.clone());
     settings.accept_timeout = Duration::from_secs(60);
     let plant_node = PlantNode::bind(settings).context("binding the plant node")?;
-    let plant_addr = plant_node.local_addr()?;
     let reference_addr = free_loopback_port().context("finding a free port")?;
     let mut source = build_vehicle_source(scenario, dt, cycles)?;
     let mut vehicle_settings = vehicle_node_settings(reference_addr, cycles, false);
@@ -137,8 +145,8 @@ pub fn run_killed_controller(
         .with_context(|| format!("creating {}", child_log.display()))?;
     let mut child = Command::new(binary)
         .arg("mpmca")
-        .arg("--cms")
-        .arg(plant_addr.to_string())
+        .arg("--rsi-listen")
+        .arg(sensor_addr.to_string())
         .arg("--reference")
         .arg(reference_addr.to_string())
         .arg("--scenario")

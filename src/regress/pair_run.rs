@@ -59,6 +59,7 @@ pub fn intruder_payload() -> Vec<u8> {
             velocity: None,
             acceleration: None,
         },
+        stop: false,
     };
     let mut buf = vec![0u8; RSI_MAX_DATAGRAM];
     let n = message.encode(&mut buf).unwrap_or(0);

@@ -53,6 +53,3 @@ pub(crate) const ROBOT_AXES: [(usize, &str); 6] = [
 
 /// External axes as (axis index, wire attribute name): E1 rail, E2 cabin.
 pub(crate) const EXTERNAL_AXES: [(usize, &str); 2] = [(RAIL_AXIS, "E1"), (CABIN_AXIS, "E2")];
-
-/// Unused external axes that real controllers send as well; we emit them as 0 and accept them.
-pub(crate) const SPARE_EXTERNAL: [&str; 4] = ["E3", "E4", "E5", "E6"];

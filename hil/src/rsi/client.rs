@@ -139,6 +139,7 @@ impl RsiClient {
         let hello = SenMessage {
             ipoc: 0,
             correction: Correction::default(),
+            stop: false,
         };
         // A zero correction always fits the buffer.
         if let Ok(n) = hello.encode(&mut self.tx[..]) {
@@ -207,6 +208,7 @@ impl RsiClient {
         let msg = SenMessage {
             ipoc,
             correction: *correction,
+            stop: false,
         };
         self.tx_len = msg.encode(&mut self.tx[..])?;
         self.tx_ready = true;

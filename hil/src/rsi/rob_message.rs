@@ -1,16 +1,25 @@
 //! The plant → MPMCA message `<Rob Type="KUKA">`: encoder and decoder.
 //!
-//! Canonical form (one line, no whitespace between elements; see docs/protocol.md):
-//! `<Rob Type="KUKA"><RIst X Y Z A B C/><AIPos A1..A6/><ASPos A1..A6/><EIPos E1..E6/>`
-//! `<ESPos E1..E6/><IMU fx fy fz wx wy wz/><Delay D/><Stat S/><IPOC>n</IPOC></Rob>`.
+//! Canonical form (one line, no whitespace between elements; see docs/protocol.md): the
+//! elements a KR C4 sends with the RSI configuration of `fixtures/rsi/`, in its order, then our
+//! extensions in elements of their own:
+//! `<Rob Type="KUKA"><RIst X Y Z A B C/><RSol X Y Z A B C/><AIPos A1..A6/><ASPos A1..A6/>`
+//! `<EIPos E1 E2/><ESPos E1 E2/><MACur A1..A6/><MECur E1 E2/><Delay D/><Tech C11..C110/>`
+//! `<DiL>0</DiL><IMU fx fy fz wx wy wz/><Stat S/><IPOC>n</IPOC></Rob>`.
+//! No standard element carries an attribute a KRC does not send, no value is longer than 64
+//! characters and the datagram stays under 1024 bytes (the limits of the open-source drivers'
+//! parsers and buffers). Axis values go out at full precision (the shortest text that parses
+//! back to the same f64), so the controller sees the plant's numbers exactly; `EIPos`/`ESPos`
+//! and `MECur` carry only the two configured external axes E1, E2 (a KRC adds E3..E6; the
+//! decoder accepts them), the poses four decimals, the IMU ten significant digits.
 
-use super::axis_map::{from_wire, to_wire, EXTERNAL_AXES, ROBOT_AXES, SPARE_EXTERNAL};
+use super::axis_map::{from_wire, to_wire, EXTERNAL_AXES, ROBOT_AXES};
 use super::codec_error::{RsiDecodeError, RsiEncodeError};
 use super::document;
 use super::element_fields::{field_names, mark_once, read_attributes};
 use super::robot_state::{ImuSample, PlantStatus, RobotState};
 use super::rsi_limits::RsiLimits;
-use super::wire_number::{parse_wire_u64, ByteWriter};
+use super::wire_number::{parse_wire_u64, round_significant, ByteWriter};
 use super::xml_scanner::XmlEvent;
 
 /// One `<Rob>` datagram: the plant state of cycle `ipoc`.
@@ -28,6 +37,25 @@ pub struct RobMessage {
 
 const RIST_NAMES: [&str; 6] = ["X", "Y", "Z", "A", "B", "C"];
 const RIST_FIELDS: [&str; 6] = field_names!("RIst"; "X", "Y", "Z", "A", "B", "C");
+const RSOL_FIELDS: [&str; 6] = field_names!("RSol"; "X", "Y", "Z", "A", "B", "C");
+const MACUR_FIELDS: [&str; 6] = field_names!("MACur"; "A1", "A2", "A3", "A4", "A5", "A6");
+/// `MECur` and the set-point/actual external axes carry the two configured ones, E1 and E2.
+const E12_NAMES: [&str; 2] = ["E1", "E2"];
+const MECUR_FIELDS: [&str; 2] = field_names!("MECur"; "E1", "E2");
+/// Attributes of `Tech` as a KRC sends it with `DEF_Tech.C1`: the ten parameters of the
+/// advance-run technology channel 1.
+const TECH_NAMES: [&str; 10] = [
+    "C11", "C12", "C13", "C14", "C15", "C16", "C17", "C18", "C19", "C110",
+];
+const TECH_FIELDS: [&str; 10] = field_names!(
+    "Tech"; "C11", "C12", "C13", "C14", "C15", "C16", "C17", "C18", "C19", "C110"
+);
+/// Decimals of the Cartesian poses (`RIst`, `RSol`) on the wire: 0.1 µm and 1e-4 deg.
+const POSE_DECIMALS_SCALE: f64 = 1e4;
+/// Significant digits of the `IMU` values on the wire (relative resolution 5e-11, far below
+/// any IMU's): with the full-precision axis values the datagram stays under the drivers'
+/// 1024-byte buffers ([`crate::sim::driver_rules::DRIVER_BUFFER`]).
+const IMU_DIGITS: usize = 10;
 const A_NAMES: [&str; 6] = ["A1", "A2", "A3", "A4", "A5", "A6"];
 const AIPOS_FIELDS: [&str; 6] = field_names!("AIPos"; "A1", "A2", "A3", "A4", "A5", "A6");
 const ASPOS_FIELDS: [&str; 6] = field_names!("ASPos"; "A1", "A2", "A3", "A4", "A5", "A6");
@@ -64,42 +92,90 @@ fn write_external(
     for (k, &(axis, name)) in EXTERNAL_AXES.iter().enumerate() {
         w.attribute(name, to_wire(axis, positions[axis]), fields[k])?;
     }
-    for (k, name) in SPARE_EXTERNAL.iter().enumerate() {
-        w.attribute(name, 0.0, fields[k + 2])?;
+    w.put("/>")
+}
+
+/// `<name X Y Z A B C/>` from a pose in SI (m, rad), in mm and deg rounded to four decimals.
+fn write_pose(
+    w: &mut ByteWriter<'_>,
+    element: &str,
+    pose: &[f64; 6],
+    fields: &[&'static str; 6],
+) -> Result<(), RsiEncodeError> {
+    w.put("<")?;
+    w.put(element)?;
+    for k in 0..6 {
+        let wire = if k < 3 {
+            pose[k] * 1000.0
+        } else {
+            pose[k].to_degrees()
+        };
+        // Non-finite values stay non-finite, so `attribute` refuses them by name.
+        let rounded = (wire * POSE_DECIMALS_SCALE).round() / POSE_DECIMALS_SCALE;
+        w.attribute(RIST_NAMES[k], rounded, fields[k])?;
     }
     w.put("/>")
+}
+
+/// `<name n1="0" n2="0" .../>`: an element a KRC fills that the emulator has no model for.
+fn write_zeros<const K: usize>(
+    w: &mut ByteWriter<'_>,
+    element: &str,
+    names: &[&str; K],
+    fields: &[&'static str; K],
+) -> Result<(), RsiEncodeError> {
+    w.put("<")?;
+    w.put(element)?;
+    for k in 0..K {
+        w.attribute(names[k], 0.0, fields[k])?;
+    }
+    w.put("/>")
+}
+
+fn pose_from_wire(wire: &[f64; 6]) -> [f64; 6] {
+    let mut out = [0.0; 6];
+    for (k, (o, w)) in out.iter_mut().zip(wire).enumerate() {
+        *o = if k < 3 { w / 1000.0 } else { w.to_radians() };
+    }
+    out
 }
 
 impl RobMessage {
     /// Encode into `out` in canonical form; returns the length. Fails on a non-finite or
     /// out-of-range value (|wire value| > 1e9) or a too-small buffer; never allocates.
+    /// `MACur`, `MECur` (motor currents) and `Tech` (technology parameters) are sent as 0 and
+    /// `DiL` (digital inputs) as 0: the emulator models no motors, no technology channel and no
+    /// wired inputs.
     pub fn encode(&self, out: &mut [u8]) -> Result<usize, RsiEncodeError> {
         let s = &self.state;
         let mut w = ByteWriter::new(out);
-        w.put("<Rob Type=\"KUKA\"><RIst")?;
-        for k in 0..6 {
-            let si = s.cartesian_actual[k];
-            let wire = if k < 3 { si * 1000.0 } else { si.to_degrees() };
-            w.attribute(RIST_NAMES[k], wire, RIST_FIELDS[k])?;
-        }
-        w.put("/>")?;
+        w.put("<Rob Type=\"KUKA\">")?;
+        write_pose(&mut w, "RIst", &s.cartesian_actual, &RIST_FIELDS)?;
+        write_pose(&mut w, "RSol", &s.cartesian_setpoint, &RSOL_FIELDS)?;
         write_axes(&mut w, "AIPos", &s.position_actual, &AIPOS_FIELDS)?;
         write_axes(&mut w, "ASPos", &s.position_setpoint, &ASPOS_FIELDS)?;
         write_external(&mut w, "EIPos", &s.position_actual, &EIPOS_FIELDS)?;
         write_external(&mut w, "ESPos", &s.position_setpoint, &ESPOS_FIELDS)?;
+        write_zeros(&mut w, "MACur", &A_NAMES, &MACUR_FIELDS)?;
+        write_zeros(&mut w, "MECur", &E12_NAMES, &MECUR_FIELDS)?;
+        w.put("<Delay D=\"")?;
+        w.integer(self.delay)?;
+        w.put("\"/>")?;
+        write_zeros(&mut w, "Tech", &TECH_NAMES, &TECH_FIELDS)?;
+        w.put("<DiL>0</DiL>")?;
         if let Some(imu) = &s.imu {
             w.put("<IMU")?;
             for k in 0..3 {
-                w.attribute(IMU_NAMES[k], imu.specific_force[k], IMU_FIELDS[k])?;
+                let v = round_significant(imu.specific_force[k], IMU_DIGITS);
+                w.attribute(IMU_NAMES[k], v, IMU_FIELDS[k])?;
             }
             for k in 0..3 {
-                w.attribute(IMU_NAMES[k + 3], imu.angular_rate[k], IMU_FIELDS[k + 3])?;
+                let v = round_significant(imu.angular_rate[k], IMU_DIGITS);
+                w.attribute(IMU_NAMES[k + 3], v, IMU_FIELDS[k + 3])?;
             }
             w.put("/>")?;
         }
-        w.put("<Delay D=\"")?;
-        w.integer(self.delay)?;
-        w.put("\"/><Stat S=\"")?;
+        w.put("<Stat S=\"")?;
         w.integer(u64::from(self.status.code()))?;
         w.put("\"/><IPOC>")?;
         w.integer(self.ipoc)?;
@@ -113,14 +189,17 @@ impl RobMessage {
     }
 
     /// Decode a `<Rob>` datagram. Required: `AIPos A1..A6`, `EIPos E1 E2`, `IPOC`. Optional:
-    /// `RIst` (default 0), `ASPos`/`ESPos` (default: the actual positions), `IMU` (default
-    /// none), `Delay` (0), `Stat` (running). Unknown elements and attributes are skipped, as
-    /// real controllers send more (`RSol`, `Tech`, digital I/O). Never panics, never allocates.
+    /// `RIst` (default 0), `RSol` (default `RIst`), `ASPos`/`ESPos` (default: the actual
+    /// positions), `IMU` (default none), `Delay` (0), `Stat` (running). Everything else a KRC
+    /// or driver may add is accepted and skipped: an XML declaration, comments, whitespace and
+    /// line breaks, `TYPE` or `Type` with any value, unknown elements (`MACur`, `MECur`,
+    /// `Tech`, `DiL`, `Digout`, ...) and unknown attributes. Never panics, never allocates.
     pub fn decode_with(bytes: &[u8], limits: &RsiLimits) -> Result<Self, RsiDecodeError> {
         let mut scanner = document::open(bytes, limits, "Rob")?;
         let mut msg = RobMessage::default();
         let mut seen = 0u32;
         let mut rist = [0.0; 6];
+        let mut rsol = [0.0; 6];
         let mut aipos = [0.0; 6];
         let mut aspos = [0.0; 6];
         let mut eipos = [0.0; 6];
@@ -141,6 +220,16 @@ impl RobMessage {
                             &RIST_FIELDS,
                             0x3f,
                             &mut rist,
+                        )?;
+                    }
+                    "RSol" => {
+                        mark_once(&mut seen, 9, "RSol")?;
+                        read_attributes(
+                            scanner.attributes(),
+                            &RIST_NAMES,
+                            &RSOL_FIELDS,
+                            0x3f,
+                            &mut rsol,
                         )?;
                     }
                     "AIPos" => {
@@ -239,14 +328,12 @@ impl RobMessage {
         if seen & (1 << 4) == 0 {
             espos = eipos;
         }
-        let s = &mut msg.state;
-        for (k, (out, wire)) in s.cartesian_actual.iter_mut().zip(rist).enumerate() {
-            *out = if k < 3 {
-                wire / 1000.0
-            } else {
-                wire.to_radians()
-            };
+        if seen & (1 << 9) == 0 {
+            rsol = rist;
         }
+        let s = &mut msg.state;
+        s.cartesian_actual = pose_from_wire(&rist);
+        s.cartesian_setpoint = pose_from_wire(&rsol);
         for (k, &(axis, _)) in ROBOT_AXES.iter().enumerate() {
             s.position_actual[axis] = from_wire(axis, aipos[k]);
             s.position_setpoint[axis] = from_wire(axis, aspos[k]);

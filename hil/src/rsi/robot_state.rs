@@ -52,9 +52,14 @@ pub struct RobotState {
     pub position_actual: [f64; AXIS_COUNT],
     /// Commanded axis positions (`ASPos`, `ESPos`): rail in m, the others in rad.
     pub position_setpoint: [f64; AXIS_COUNT],
-    /// Measured tool pose (`RIst`) as the robot controller reports it: X, Y, Z in m in the robot
-    /// base frame, then A, B, C in rad (KUKA Z-Y-X Euler angles). Zero if the plant has none.
+    /// Measured flange pose (`RIst`) as the robot controller reports it with `$TOOL` = flange
+    /// and `$BASE` = robot base: X, Y, Z in m in the robot base frame (z up), then A, B, C in
+    /// rad, KUKA's Z-Y-X Euler angles (R = Rz(A)·Ry(B)·Rx(C)). Sent in mm and deg with four
+    /// decimals (0.1 µm, 1e-4 deg), as a KRC does. Zero if the plant has none.
     pub cartesian_actual: [f64; 6],
+    /// Commanded flange pose (`RSol`): the pose at `position_setpoint`, same frames and units
+    /// as `cartesian_actual`. Zero if the plant has none.
+    pub cartesian_setpoint: [f64; 6],
     /// IMU sample (`IMU` extension element); `None` if the plant sends none (real KUKA).
     pub imu: Option<ImuSample>,
 }

@@ -1,7 +1,7 @@
 //! The MPMCA → plant message `<Sen Type="ImFree">`: encoder and decoder.
 //!
 //! Canonical form: `<Sen Type="ImFree"><AK A1..A6/><EK E1 E2/>[<Vel A1..A6 E1 E2/>]`
-//! `[<Acc A1..A6 E1 E2/>]<IPOC>n</IPOC></Sen>` (docs/protocol.md).
+//! `[<Acc A1..A6 E1 E2/>][<Stop>1</Stop>]<IPOC>n</IPOC></Sen>` (docs/protocol.md).
 
 use super::axis_map::{from_wire, to_wire, EXTERNAL_AXES, ROBOT_AXES};
 use super::codec_error::{RsiDecodeError, RsiEncodeError};
@@ -21,6 +21,11 @@ pub struct SenMessage {
     pub ipoc: u64,
     /// Corrections and optional rate set-points, SI units.
     pub correction: Correction,
+    /// The sensor asks for a controlled stop (`<Stop>1</Stop>`, the `Stop` input of the RSI
+    /// configuration, as ROS drivers send it every cycle, `0` while running). The plant brakes
+    /// to rest within its limits and ends the session; the correction of this reply is still
+    /// taken. Absent or `0`: no request.
+    pub stop: bool,
 }
 
 const A_NAMES: [&str; 6] = ["A1", "A2", "A3", "A4", "A5", "A6"];
@@ -78,6 +83,9 @@ impl SenMessage {
         if let Some(a) = &c.acceleration {
             write_rates(&mut w, "Acc", a, &ACC_FIELDS)?;
         }
+        if self.stop {
+            w.put("<Stop>1</Stop>")?;
+        }
         w.put("<IPOC>")?;
         w.integer(self.ipoc)?;
         w.put("</IPOC></Sen>")?;
@@ -90,9 +98,12 @@ impl SenMessage {
     }
 
     /// Decode a `<Sen>` datagram. Required: `AK A1..A6` and `IPOC`. Optional: `EK E1 E2`
-    /// (default 0, so a plain six-axis RSI client works), `Vel`, `Acc` (all eight attributes
-    /// each when present). Unknown elements (`Out`, `Tech`, ...) are skipped. The `Type`
-    /// attribute of the root is not checked. Never panics, never allocates.
+    /// (default 0, so a plain six-axis RSI client keeps the rail and the cabin at their start),
+    /// `Vel`, `Acc` (all eight attributes each when present), `Stop` (`0`/`1`, also
+    /// `false`/`true`; default 0). Unknown elements (`Out`, `Tech`, ...), unknown attributes,
+    /// an XML declaration and whitespace are skipped; the `Type` (or `TYPE`) attribute of the
+    /// root is not checked (drivers send `ImFree`, `KROSHU`, `KukaRsiDriver`, ...). Never
+    /// panics, never allocates.
     pub fn decode_with(bytes: &[u8], limits: &RsiLimits) -> Result<Self, RsiDecodeError> {
         let mut scanner = document::open(bytes, limits, "Sen")?;
         let mut seen = 0u32;
@@ -101,6 +112,8 @@ impl SenMessage {
         let mut vel = [0.0; 8];
         let mut acc = [0.0; 8];
         let mut in_ipoc = false;
+        let mut in_stop = false;
+        let mut stop = false;
         let mut ipoc: Option<u64> = None;
         while let Some(event) = scanner.next_event()? {
             match event {
@@ -137,12 +150,22 @@ impl SenMessage {
                         mark_once(&mut seen, 4, "IPOC")?;
                         in_ipoc = true;
                     }
+                    "Stop" => {
+                        mark_once(&mut seen, 5, "Stop")?;
+                        in_stop = true;
+                    }
                     _ => {}
                 },
                 XmlEvent::Text { text, depth: 2 } if in_ipoc => {
                     ipoc = Some(parse_wire_u64(text, "IPOC")?);
                 }
-                XmlEvent::End { depth: 2 } => in_ipoc = false,
+                XmlEvent::Text { text, depth: 2 } if in_stop => {
+                    stop = parse_stop(text)?;
+                }
+                XmlEvent::End { depth: 2 } => {
+                    in_ipoc = false;
+                    in_stop = false;
+                }
                 _ => {}
             }
         }
@@ -163,7 +186,23 @@ impl SenMessage {
         if seen & (1 << 3) != 0 {
             correction.acceleration = Some(rates_from_wire(&acc));
         }
-        Ok(SenMessage { ipoc, correction })
+        Ok(SenMessage {
+            ipoc,
+            correction,
+            stop,
+        })
+    }
+}
+
+/// The text of `<Stop>`: an RSI `BOOL` input, `0`/`1` as drivers send it (`false`/`true`
+/// accepted in any case).
+fn parse_stop(text: &str) -> Result<bool, RsiDecodeError> {
+    match text {
+        "0" => Ok(false),
+        "1" => Ok(true),
+        t if t.eq_ignore_ascii_case("false") => Ok(false),
+        t if t.eq_ignore_ascii_case("true") => Ok(true),
+        _ => Err(RsiDecodeError::OutOfRange { field: "Stop" }),
     }
 }
 
@@ -196,6 +235,7 @@ A4=\"0.000000\" A5=\"0.000000\" A6=\"1.000000\" /><IPOC>4208163</IPOC></Sen>";
         let m = SenMessage {
             ipoc: 36,
             correction: c,
+            stop: false,
         };
         let mut buf = [0u8; 4096];
         let n = m.encode(&mut buf).unwrap();

@@ -209,6 +209,34 @@ impl RsiServer {
         }
     }
 
+    /// The robot's next cycle is due at `now`: resolve the current cycle as late if its reply
+    /// has not come, whatever its deadline. The real-time plant calls it at the start of the
+    /// next cycle, so a cycle never outlasts its period (a KRC's clock does not wait for the
+    /// sensor PC).
+    pub fn end_cycle(&mut self, _now: Duration) {
+        if self.pending.is_some() {
+            self.resolve_late();
+        }
+    }
+
+    /// Queue the current cycle's state again, unchanged (same IPOC), if it still waits for its
+    /// reply; returns whether it did. The robot-initiated lockstep plant repeats its first
+    /// state until the sensor answers it, since the sensor's socket may not be bound yet when
+    /// the plant starts (a receiver drops the repeats as duplicates).
+    pub fn retransmit(&mut self) -> bool {
+        if self.pending.is_none() || self.tx_len == 0 {
+            return false;
+        }
+        self.tx_ready = true;
+        self.stats.retransmits += 1;
+        true
+    }
+
+    /// Whether any reply of the session's peer has decoded so far (fresh or stale).
+    pub fn peer_answered(&self) -> bool {
+        self.stats.fresh + self.stats.stale + self.stats.unknown_ipoc > 0
+    }
+
     /// Next event.
     pub fn poll_event(&mut self) -> Option<ServerEvent> {
         self.events.pop_front()
@@ -281,6 +309,12 @@ impl RsiServer {
                 self.consecutive_late = 0;
                 self.stats.fresh += 1;
                 self.last_resolved_ipoc = p.ipoc;
+                let stop = if msg.stop && !self.stop_emitted {
+                    self.stop_emitted = true;
+                    Some(StopReason::SensorStop)
+                } else {
+                    None
+                };
                 self.push_event(ServerEvent::CycleResolved(CycleOutcome {
                     cycle: p.cycle,
                     ipoc: p.ipoc,
@@ -288,8 +322,11 @@ impl RsiServer {
                     fresh: true,
                     consecutive_late: 0,
                     total_late: self.stats.late,
-                    stop: None,
+                    stop,
                 }));
+                if let Some(reason) = stop {
+                    self.push_event(ServerEvent::Stop(reason));
+                }
             }
             _ => {
                 let newest_sent = self.pending.map_or(self.last_resolved_ipoc, |p| p.ipoc);

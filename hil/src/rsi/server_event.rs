@@ -11,6 +11,8 @@ pub enum StopReason {
         /// Consecutive late cycles.
         consecutive: u32,
     },
+    /// The sensor's fresh reply asked for a stop (`<Stop>1</Stop>`).
+    SensorStop,
 }
 
 /// How one cycle ended: what the plant applies next.
@@ -29,7 +31,8 @@ pub struct CycleOutcome {
     pub consecutive_late: u32,
     /// Late cycles in the session so far (the `Delay D` the next state carries).
     pub total_late: u64,
-    /// Set on the cycle that reached the late limit (once per session).
+    /// Set on the cycle that reached the late limit, or whose fresh reply carried
+    /// `<Stop>1</Stop>` (the first of these, once per session).
     pub stop: Option<StopReason>,
 }
 
@@ -70,4 +73,6 @@ pub struct ServerStats {
     pub unexpected: u64,
     /// Events dropped because nobody polled them (should stay 0).
     pub events_dropped: u64,
+    /// States sent again unchanged ([`super::RsiServer::retransmit`]).
+    pub retransmits: u64,
 }

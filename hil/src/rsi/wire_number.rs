@@ -83,6 +83,25 @@ impl std::fmt::Write for ByteWriter<'_> {
     }
 }
 
+/// `value` rounded to `digits` (1..=17) significant decimal digits, as the nearest f64; its
+/// canonical text then has at most `digits` digits. Non-finite values and 0 pass unchanged.
+/// Allocation-free.
+pub(crate) fn round_significant(value: f64, digits: usize) -> f64 {
+    if !value.is_finite() || value == 0.0 {
+        return value;
+    }
+    let mut buf = [0u8; 40];
+    let mut w = ByteWriter::new(&mut buf);
+    if write!(w, "{:.*e}", digits.clamp(1, 17) - 1, value).is_err() {
+        return value;
+    }
+    let n = w.len();
+    std::str::from_utf8(&buf[..n])
+        .ok()
+        .and_then(|t| t.parse().ok())
+        .unwrap_or(value)
+}
+
 /// Parse a wire number: decimal or exponent notation, finite, |x| ≤ [`WIRE_MAX_ABS`].
 pub(crate) fn parse_wire_f64(text: &str, field: &'static str) -> Result<f64, RsiDecodeError> {
     let t = text.trim_matches(|c: char| c.is_ascii_whitespace());

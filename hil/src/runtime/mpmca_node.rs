@@ -40,14 +40,19 @@ impl Default for ReferenceLink {
 /// Settings of [`MpmcaNode`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MpmcaNodeSettings {
-    /// Local address of the motion socket. Default 127.0.0.1:0.
+    /// Local address of the motion socket. Default 127.0.0.1:0. Facing a robot (`client.peer`
+    /// `None`), the address its RSI configuration names (`IP_NUMBER`, `PORT`).
     pub bind: SocketAddr,
-    /// RSI client; set `peer` to the plant's address to say hello to it.
+    /// RSI client. `peer` `None` (default): robot-initiated, as on the real machine: bind
+    /// `bind`, send nothing and wait for the robot's first `<Rob>`, whose sender becomes the
+    /// session peer. `Some(plant)`: the legacy hello mode (say hello to the plant at `peer`).
     pub client: ClientSettings,
     /// Reference channel, if any.
     pub reference: Option<ReferenceLink>,
-    /// Longest wait for the plant's first state after the first hello; past it `run` returns
-    /// [`NodeError::NoPeer`]. Default `None`: keep saying hello until a plant answers.
+    /// Longest wait for the plant's first state (from the start of `run`); past it `run`
+    /// returns [`NodeError::NoRobot`] naming the bound address when facing a robot, or
+    /// [`NodeError::NoPeer`] in the hello mode. Default `None`: wait (and say hello) until a
+    /// plant sends.
     pub connect_timeout: Option<Duration>,
     /// States handed to the controller at most: the node ends right after its reply to the
     /// last one (the controller's work is done; the plant sees it leave, as a silent
@@ -138,7 +143,13 @@ impl MpmcaNode {
             if let Some(limit) = self.settings.connect_timeout {
                 // While connecting the client wakes at least every hello interval.
                 if client.stats().states == 0 && clock.now() >= limit {
-                    return Err(NodeError::NoPeer(limit));
+                    return Err(match self.settings.client.peer {
+                        None => NodeError::NoRobot {
+                            listen: self.motion.local_addr()?,
+                            waited: limit,
+                        },
+                        Some(_) => NodeError::NoPeer(limit),
+                    });
                 }
             }
             if let Some(t) = client.poll_transmit() {
@@ -176,7 +187,12 @@ impl MpmcaNode {
             if lost || self.settings.max_cycles.is_some_and(|n| answered >= n) {
                 break;
             }
-            let deadline = client.poll_timeout();
+            let mut deadline = client.poll_timeout();
+            if client.stats().states == 0 {
+                if let Some(limit) = self.settings.connect_timeout {
+                    deadline = Some(deadline.map_or(limit, |d| d.min(limit)));
+                }
+            }
             match self.motion.recv_until(&clock, deadline)? {
                 Some((from, bytes)) => {
                     client.handle_datagram(clock.now(), from, bytes);

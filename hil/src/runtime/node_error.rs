@@ -14,6 +14,28 @@ pub enum NodeError {
     /// No peer showed up in time.
     #[error("no peer within {0:?}")]
     NoPeer(std::time::Duration),
+    /// Robot-initiated plant: the sensor never answered a state.
+    #[error(
+        "no reply from the sensor at {sensor} within {waited:?} (start the sensor side first: \
+         `cuebench mpmca --rsi-listen`, `identify --rsi-listen` or a ROS driver)"
+    )]
+    NoSensor {
+        /// The sensor address the states went to.
+        sensor: std::net::SocketAddr,
+        /// How long the plant waited.
+        waited: std::time::Duration,
+    },
+    /// RSI listener (MPMCA facing a robot): no `<Rob>` arrived in time.
+    #[error(
+        "no <Rob> from a robot at {listen} within {waited:?} (is the robot's RSI configuration \
+         pointing at this address, and its RSI program started?)"
+    )]
+    NoRobot {
+        /// The address the listener is bound to.
+        listen: std::net::SocketAddr,
+        /// How long it waited.
+        waited: std::time::Duration,
+    },
     /// The plant produced a state that does not encode.
     #[error("state: {0}")]
     State(#[from] SendStateError),

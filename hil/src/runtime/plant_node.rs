@@ -1,5 +1,7 @@
-//! The plant node over UDP: waits for a controller's hello, then runs cycles in lockstep or
-//! real time, recording one CSV row per cycle.
+//! The plant node over UDP, the robot side of RSI: it sends the first state to the sensor
+//! address its settings name (robot-initiated, as a KRC's RSI Ethernet configuration does) or,
+//! in the legacy hello mode, waits for a controller's hello; then it runs cycles in lockstep or
+//! on its own 12 ms clock, recording one CSV row per cycle.
 
 use super::node_error::NodeError;
 use super::node_traits::{MotionServer, ServerControl};
@@ -18,16 +20,31 @@ use std::time::Duration;
 /// Settings of [`PlantNode`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlantNodeSettings {
-    /// Listen address. Default 127.0.0.1:0 (loopback, ephemeral port).
+    /// Local address of the motion socket. Default 127.0.0.1:0 (loopback, ephemeral port).
+    /// Robot-initiated: the address the states leave from (a KRC sends from its own address;
+    /// the sensor side answers to it). Hello mode: the address controllers say hello to.
     pub listen: SocketAddr,
-    /// Protocol settings (cycle, deadline, late limit).
+    /// The sensor PC's address, as a KRC's RSI Ethernet configuration names it (`IP_NUMBER`,
+    /// `PORT`): the plant sends its first state there without waiting for anything and runs on
+    /// its own clock. The default for external clients (ROS drivers, `cuebench mpmca
+    /// --rsi-listen`). `None` (default): the legacy hello mode, where the plant waits for a
+    /// `<Sen>` with IPOC 0 (not standard RSI; kept for the bench's own tools).
+    pub sensor: Option<SocketAddr>,
+    /// Protocol settings (cycle, deadline, late limit). With `sensor`, `server.peer` is set
+    /// to it.
     pub server: ServerSettings,
     /// Lockstep (default) or real time.
     pub pacing: Pacing,
     /// Cycles to run at most (the plant may finish earlier). Default 5000.
     pub max_cycles: u64,
-    /// Longest wait for the controller's hello. Default 10 s.
+    /// Hello mode: longest wait for the controller's hello. Robot-initiated lockstep: longest
+    /// wait for the sensor's reply to the first state. Default 10 s. Either way, a session in
+    /// which the peer never answered ends with [`NodeError::NoSensor`] / [`NodeError::NoPeer`].
     pub accept_timeout: Duration,
+    /// Robot-initiated lockstep: the first state is sent again (same IPOC) at this interval
+    /// until the sensor answers it, since its socket may not be bound yet. Default 100 ms.
+    /// Real time never repeats a state: every cycle sends a new one on the robot's clock.
+    pub first_state_resend: Duration,
     /// Per-cycle CSV recording (see [`PLANT_RECORD_COLUMNS`]). Default none.
     pub record: Option<PathBuf>,
     /// Recorder flushing.
@@ -38,10 +55,12 @@ impl Default for PlantNodeSettings {
     fn default() -> Self {
         Self {
             listen: SocketAddr::from(([127, 0, 0, 1], 0)),
+            sensor: None,
             server: ServerSettings::default(),
             pacing: Pacing::default(),
             max_cycles: 5000,
             accept_timeout: Duration::from_secs(10),
+            first_state_resend: Duration::from_millis(100),
             record: None,
             recorder: RecorderSettings::default(),
         }
@@ -156,8 +175,13 @@ pub struct PlantReport {
     pub decode_errors: RsiDecodeCounters,
     /// First stop: (cycle, reason).
     pub stop: Option<(u64, StopReason)>,
-    /// Real time only: lateness of cycle starts.
+    /// Real time only: lateness of cycle starts against the robot's schedule t0 + k × cycle.
     pub jitter: JitterSummary,
+    /// Real time only: time between consecutive cycle starts (the robot's period), µs.
+    pub period: JitterSummary,
+    /// Real time only: the period over the cycles from the first one that started with the
+    /// plant stopping (or asked to stop) to the end, µs: the clock while braking.
+    pub period_stopping: JitterSummary,
     /// Real time only: cycles that started after the next cycle was due.
     pub overruns: u64,
     /// Wall time of the run.
@@ -165,6 +189,10 @@ pub struct PlantReport {
     /// The controller's address.
     pub peer: Option<SocketAddr>,
 }
+
+/// Most cycle-start samples a real-time run allocates room for up front (about 3.5 h at
+/// 12 ms), so a huge `max_cycles` cannot size an allocation; longer runs grow the buffers.
+const JITTER_CAPACITY_MAX: u64 = 1 << 20;
 
 /// A bound plant node.
 pub struct PlantNode {
@@ -191,14 +219,17 @@ impl PlantNode {
     /// Run the session to the end with `plant`.
     pub fn run<S: MotionServer>(mut self, plant: &mut S) -> Result<PlantReport, NodeError> {
         let st = self.settings.clone();
-        let server_settings = st.pacing.server_settings(st.server);
+        let mut server_settings = st.pacing.server_settings(st.server);
+        if let Some(sensor) = st.sensor {
+            server_settings.peer = Some(sensor);
+        }
         let mut server = RsiServer::new(server_settings)?;
         let clock = WallClock::new();
         let mut recorder = match &st.record {
             Some(p) => Some(CsvRecorder::create(p, &PLANT_RECORD_COLUMNS, st.recorder)?),
             None => None,
         };
-        // Wait for the hello.
+        // Hello mode: wait for the hello. Robot-initiated, the session is open from the start.
         while !server.is_session_open() {
             if clock.now() >= st.accept_timeout {
                 return Err(NodeError::NoPeer(st.accept_timeout));
@@ -213,31 +244,50 @@ impl PlantNode {
 
         let realtime = matches!(st.pacing, Pacing::RealTime);
         let cycle = server_settings.cycle;
-        let mut jitter =
-            CycleJitter::with_capacity(if realtime { st.max_cycles as usize } else { 0 });
+        let capacity = if realtime {
+            st.max_cycles.min(JITTER_CAPACITY_MAX) as usize
+        } else {
+            0
+        };
+        let mut jitter = CycleJitter::with_capacity(capacity);
+        let mut period = CycleJitter::with_capacity(capacity);
+        let mut period_stopping = CycleJitter::with_capacity(0);
+        let mut stopping = false;
+        let mut previous_start: Option<Duration> = None;
         let mut overruns = 0;
         let mut stop = None;
         let mut cycles = 0u64;
         let mut row = [0.0f64; PLANT_RECORD_COLUMNS.len()];
         let t0 = clock.now();
+        let cycle_ns = cycle.as_nanos() as u64;
         while cycles < st.max_cycles {
             let k = server.next_cycle();
+            // Real time: cycle k is due at t0 + k × cycle, whatever the peer did.
+            let scheduled = t0 + Duration::from_nanos(cycle_ns.saturating_mul(k));
+            let status = plant.status();
             if realtime {
-                let scheduled = t0 + cycle * k as u32;
                 clock.sleep_until(scheduled);
                 let actual = clock.now();
                 jitter.record(scheduled, actual);
                 if actual >= scheduled + cycle {
                     overruns += 1;
                 }
+                stopping |= stop.is_some() || status != PlantStatus::Running;
+                if let Some(prev) = previous_start {
+                    period.record(prev, actual);
+                    if stopping {
+                        period_stopping.record(prev, actual);
+                    }
+                }
+                previous_start = Some(actual);
             }
             let state = plant.state(k);
-            let status = plant.status();
             server.send_state(clock.now(), &state, status)?;
             if let Some(t) = server.poll_transmit() {
                 self.transport.send(&t)?;
             }
-            let outcome = self.wait_for_outcome(&mut server, &clock, &mut stop)?;
+            let next_due = realtime.then(|| scheduled + cycle);
+            let outcome = self.wait_for_outcome(&mut server, &clock, &mut stop, next_due)?;
             cycles += 1;
             let control = plant.apply(&outcome);
             if let Some(r) = recorder.as_mut() {
@@ -262,24 +312,45 @@ impl PlantNode {
         if let Some(r) = recorder.as_mut() {
             r.flush()?;
         }
+        if let Some(sensor) = st.sensor {
+            if !server.peer_answered() {
+                return Err(NodeError::NoSensor {
+                    sensor,
+                    waited: clock.now(),
+                });
+            }
+        }
         Ok(PlantReport {
             cycles,
             server: server.stats(),
             decode_errors: server.decode_errors(),
             stop,
             jitter: jitter.summary(),
+            period: period.summary(),
+            period_stopping: period_stopping.summary(),
             overruns,
             elapsed: clock.now(),
             peer: server.peer(),
         })
     }
 
+    /// Wait until the current cycle resolves: its reply, its deadline, or (real time,
+    /// `next_due`) the start of the next cycle, whichever comes first. Robot-initiated in
+    /// lockstep, the first state is repeated until the sensor answers, for at most
+    /// `accept_timeout`.
     fn wait_for_outcome(
         &mut self,
         server: &mut RsiServer,
         clock: &WallClock,
         stop: &mut Option<(u64, StopReason)>,
+        next_due: Option<Duration>,
     ) -> Result<CycleOutcome, NodeError> {
+        let opening = self.settings.sensor.is_some()
+            && next_due.is_none()
+            && server.next_cycle() == 1
+            && !server.peer_answered();
+        let opened_at = clock.now();
+        let mut next_resend = opening.then(|| opened_at + self.settings.first_state_resend);
         loop {
             let mut outcome = None;
             while let Some(e) = server.poll_event() {
@@ -296,10 +367,38 @@ impl PlantNode {
             if let Some(o) = outcome {
                 return Ok(o);
             }
-            let deadline = server.poll_timeout();
+            if let Some(resend) = next_resend {
+                if server.peer_answered() {
+                    next_resend = None;
+                } else if clock.now() >= resend {
+                    if clock.now() >= opened_at + self.settings.accept_timeout {
+                        return Err(NodeError::NoSensor {
+                            sensor: self.settings.sensor.unwrap_or(self.settings.listen),
+                            waited: self.settings.accept_timeout,
+                        });
+                    }
+                    if server.retransmit() {
+                        if let Some(t) = server.poll_transmit() {
+                            self.transport.send(&t)?;
+                        }
+                    }
+                    next_resend = Some(resend + self.settings.first_state_resend);
+                }
+            }
+            let deadline = [server.poll_timeout(), next_due, next_resend]
+                .into_iter()
+                .flatten()
+                .min();
             match self.transport.recv_until(clock, deadline)? {
                 Some((from, bytes)) => server.handle_datagram(clock.now(), from, bytes),
-                None => server.handle_timeout(clock.now()),
+                None => {
+                    let now = clock.now();
+                    if next_due.is_some_and(|due| now >= due) {
+                        server.end_cycle(now);
+                    } else {
+                        server.handle_timeout(now);
+                    }
+                }
             }
         }
     }

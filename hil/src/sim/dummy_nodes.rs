@@ -47,6 +47,7 @@ impl MotionServer for DummyPlant {
             position_actual: self.position,
             position_setpoint: self.position,
             cartesian_actual: [1.0, 0.5, 2.0, 0.0, 0.1, 0.2],
+            cartesian_setpoint: [1.0, 0.5, 2.0, 0.0, 0.1, 0.2],
             imu: Some(ImuSample {
                 specific_force: [0.0, 0.0, 9.81],
                 angular_rate: [0.0; 3],

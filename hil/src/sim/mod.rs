@@ -1,5 +1,7 @@
-//! The virtual-clock test bed: seeded network impairments and the motion-channel pair.
+//! The virtual-clock test bed: seeded network impairments and the motion-channel pair, and
+//! the ROS RSI drivers' rules for a robot's datagram.
 
+pub mod driver_rules;
 pub mod dummy_nodes;
 pub mod impairments;
 pub mod motion_pair;

@@ -38,9 +38,10 @@ pub struct Intruder {
 /// Settings of [`MotionPair`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct PairSettings {
-    /// Plant side (its `peer` is ignored; the controller's hello binds it).
+    /// Plant side (its `peer` is set to [`CONTROLLER_ADDR`]: robot-initiated, as a KRC whose
+    /// RSI configuration names the sensor; it sends the first state at time 0).
     pub server: ServerSettings,
-    /// Controller side (its `peer` is set to [`PLANT_ADDR`]).
+    /// Controller side (its `peer` is ignored: it binds to the first valid `<Rob>`).
     pub client: ClientSettings,
     /// Lockstep or real time, on the virtual clock.
     pub pacing: Pacing,
@@ -137,10 +138,10 @@ impl MotionPair {
     ) -> Result<PairReport, SettingsError> {
         let st = &self.settings;
         let mut server_settings = st.pacing.server_settings(st.server);
-        server_settings.peer = None;
+        server_settings.peer = Some(CONTROLLER_ADDR);
         let mut server = RsiServer::new(server_settings)?;
         let mut client_settings = st.client;
-        client_settings.peer = Some(PLANT_ADDR);
+        client_settings.peer = None;
         let mut client = RsiClient::new(client_settings);
         let mut net = VirtualNetwork::new(st.seed);
         net.set_link(PLANT_ADDR, CONTROLLER_ADDR, st.to_controller.clone());
@@ -149,7 +150,8 @@ impl MotionPair {
         let cycle = server_settings.cycle;
         let mut now = Duration::ZERO;
         let mut replies: VecDeque<(Duration, RobMessage)> = VecDeque::new();
-        let mut next_tick: Option<Duration> = None;
+        // The session is open from the start: the plant's first cycle is at time 0.
+        let mut next_tick: Option<Duration> = Some(now);
         let mut next_intrusion = st.intruder.as_ref().map(|i| i.every);
         let mut outcomes = Vec::with_capacity(st.max_cycles as usize);
         let mut stop = None;
@@ -157,7 +159,6 @@ impl MotionPair {
         let mut reference = Reference::with_capacity(MAX_HORIZON);
         let mut first_ipoc: Option<u64> = None;
 
-        client.connect(now);
         while !finished && (outcomes.len() as u64) < st.max_cycles {
             // Flush transmits.
             if let Some(t) = client.poll_transmit() {

@@ -1,0 +1,164 @@
+//! `cuebench plant --sensor ADDR` as a drop-in KRC, driven by a client written the way the ROS
+//! RSI drivers work (kuka_rsi_hw_interface, kroshu kuka_drivers, FZI kuka_rsi_driver): it
+//! binds its address first and waits ("Waiting for robot!"), never sends first, checks every
+//! `<Rob>` with the drivers' element and attribute rules (`hil::sim::driver_rules`) and
+//! answers each with a six-axis `AK` (no `EK`), `<Stop>0</Stop>` and the echoed `IPOC`.
+//! 1000 cycles in lockstep, then 1000 in real time (12 s): every cycle answered fresh, the
+//! recording complete, the rail and the cabin kept at their start.
+
+use std::net::UdpSocket;
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+use hil::sim::driver_rules::check_rob;
+
+const CYCLES: usize = 1000;
+
+/// The driver's correction of A1 for the k-th state, deg, in the drivers' `%.6f` text: a slow
+/// sine of 0.5° over 1000 cycles (12 s), well inside every limit.
+fn a1_text(k: usize) -> String {
+    let v = 0.5 * (2.0 * std::f64::consts::PI * k as f64 / CYCLES as f64).sin();
+    format!("{v:.6}")
+}
+
+/// What the fake driver saw.
+struct DriverLog {
+    ipocs: Vec<u64>,
+    replies: usize,
+    last_stat: Option<u64>,
+}
+
+/// Serve the robot at `socket` until its last state (`Stat S="2"`), as a driver does.
+fn drive(socket: &UdpSocket) -> DriverLog {
+    socket
+        .set_read_timeout(Some(Duration::from_secs(60)))
+        .unwrap();
+    let mut buf = [0u8; 1024];
+    let mut robot = None;
+    let mut log = DriverLog {
+        ipocs: Vec::new(),
+        replies: 0,
+        last_stat: None,
+    };
+    loop {
+        // A driver's receive buffer is 1024 bytes: a longer datagram would arrive cut.
+        let (n, from) = socket.recv_from(&mut buf).expect("a <Rob> within 60 s");
+        assert!(n < buf.len(), "datagram filled the 1024-byte buffer");
+        let view = check_rob(&buf[..n]).unwrap_or_else(|e| {
+            panic!("{e}: {}", String::from_utf8_lossy(&buf[..n]));
+        });
+        assert_eq!(
+            *robot.get_or_insert(from),
+            from,
+            "the robot's address changed"
+        );
+        log.ipocs.push(view.ipoc);
+        log.last_stat = view.stat;
+        if view.stat == Some(2) {
+            return log;
+        }
+        let k = log.ipocs.len() - 1;
+        let reply = format!(
+            "<Sen Type=\"ImFree\"><AK A1=\"{}\" A2=\"0.000000\" A3=\"0.000000\" \
+             A4=\"0.000000\" A5=\"0.000000\" A6=\"0.000000\" /><Stop>0</Stop>\
+             <IPOC>{}</IPOC></Sen>",
+            a1_text(k),
+            view.ipoc
+        );
+        socket.send_to(reply.as_bytes(), from).unwrap();
+        log.replies += 1;
+    }
+}
+
+fn column(header: &str, name: &str) -> usize {
+    header
+        .split(',')
+        .position(|c| c.starts_with(&format!("{name} [")))
+        .unwrap_or_else(|| panic!("no column {name} in {header}"))
+}
+
+/// One session of `cycles` against `cuebench plant --sensor`, checked.
+fn session(dir: &Path, clock: &[&str]) {
+    let socket = UdpSocket::bind("127.0.0.1:0").unwrap();
+    let sensor = socket.local_addr().unwrap().to_string();
+    let record = dir.join(format!("plant{}.csv", clock.len()));
+    let plant = Command::new(env!("CARGO_BIN_EXE_cuebench"))
+        .args([
+            "plant",
+            "--sensor",
+            &sensor,
+            "--cycles",
+            &CYCLES.to_string(),
+        ])
+        .args(["--record", record.to_str().unwrap()])
+        .args(clock)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start cuebench plant");
+    let log = drive(&socket);
+    let out = plant.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    // Every state answered, then the last one (S=2); IPOC steps of 12 ms from 12.
+    assert_eq!(log.replies, CYCLES, "{stdout}");
+    assert_eq!(log.last_stat, Some(2));
+    assert_eq!(log.ipocs.len(), CYCLES + 1);
+    for (k, ipoc) in log.ipocs.iter().enumerate() {
+        assert_eq!(*ipoc, 12 + 12 * k as u64, "state {k}");
+    }
+    assert!(
+        stdout.contains(&format!("{CYCLES} cycles, {CYCLES} fresh, 0 late, 0 stale")),
+        "{stdout}"
+    );
+    assert!(stdout.contains("0 undecodable replies"), "{stdout}");
+
+    // The recording: one row per cycle, each fresh, with the driver's correction of A1 and
+    // zero corrections of the rail and the cabin (no EK), which stay at their start.
+    let text = std::fs::read_to_string(&record).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), CYCLES);
+    let (fresh, c0, c1, c7) = (
+        column(header, "reply_fresh"),
+        column(header, "correction_0"),
+        column(header, "correction_1"),
+        column(header, "correction_7"),
+    );
+    let (rail, cabin) = (
+        column(header, "position_actual_0"),
+        column(header, "position_actual_7"),
+    );
+    for (k, r) in rows.iter().enumerate() {
+        assert_eq!(r[column(header, "cycle")], k as f64);
+        assert_eq!(r[fresh], 1.0, "row {k}");
+        // The plant decodes the driver's text and converts deg → rad (hil::rsi::axis_map).
+        let a1: f64 = a1_text(k).parse().unwrap();
+        assert_eq!(r[c1], a1.to_radians(), "row {k}");
+        assert_eq!((r[c0], r[c7]), (0.0, 0.0), "row {k}");
+        assert!((r[rail] - rows[0][rail]).abs() < 1e-6, "rail moved at {k}");
+        assert!(
+            (r[cabin] - rows[0][cabin]).abs() < 1e-6,
+            "cabin moved at {k}"
+        );
+    }
+}
+
+#[test]
+fn plant_sensor_serves_a_driver_like_client_in_lockstep_and_real_time() {
+    let dir = std::env::temp_dir().join(format!("cuebench-krc-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // One after the other, so the real-time session does not share the CPU with the other.
+    session(&dir, &[]);
+    session(&dir, &["--realtime"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
