@@ -196,10 +196,19 @@ fn errors_name_file_line_and_column() {
         &["identify", "--from-csv", f, "--truth", &truth],
         "truth.json: not an OscillationModel",
     );
-    // --cms: clear errors before any socket opens (tests/identify_remote.rs runs it).
+    // --rsi-listen and --cms: clear errors before any socket opens (tests/identify_remote.rs
+    // runs them).
+    fails_with(
+        &["identify", "--rsi-listen", "10.0.0.2:49152"],
+        "--rsi-listen 10.0.0.2:49152: one RSI session identifies one axis; give --axis x, y or z",
+    );
     fails_with(
         &["identify", "--cms", "10.0.0.2:49152"],
         "one RSI session identifies one axis; give --axis x, y or z",
+    );
+    fails_with(
+        &["identify", "--rsi-listen", "10.0.0.2", "--axis", "y"],
+        "--rsi-listen 10.0.0.2: not an RSI address (host:port)",
     );
     fails_with(
         &["identify", "--cms", "10.0.0.2", "--axis", "y"],
@@ -207,7 +216,11 @@ fn errors_name_file_line_and_column() {
     );
     fails_with(
         &["identify", "--realtime", "--axis", "y"],
-        "--realtime applies to --cms only",
+        "--realtime applies to --rsi-listen and --cms only",
+    );
+    fails_with(
+        &["identify", "--connect-timeout-s", "3", "--axis", "y"],
+        "--connect-timeout-s applies to --rsi-listen and --cms only",
     );
     fails_with(
         &["identify", "--from-csv", f, "--cms", "x"],

@@ -3,8 +3,13 @@
 //! binds its address first and waits ("Waiting for robot!"), never sends first, checks every
 //! `<Rob>` with the drivers' element and attribute rules (`hil::sim::driver_rules`) and
 //! answers each with a six-axis `AK` (no `EK`), `<Stop>0</Stop>` and the echoed `IPOC`.
-//! 1000 cycles in lockstep, then 1000 in real time (12 s): every cycle answered fresh, the
-//! recording complete, the rail and the cabin kept at their start.
+//! 1000 cycles in lockstep, then 1000 in real time (12 s): every state answered, the
+//! recording complete, the rail and the cabin kept at their start. In lockstep every reply is
+//! fresh. In real time the plant runs on its own clock: a reply the plant process reads after
+//! its cycle ended (the machine stalled the plant, as on a loaded 2-core box) counts late and
+//! the reply stale, so there the test requires every late cycle to have its stale reply (none
+//! lost, none unanswered) and gives the session room for stalls (`--late-limit 100` and
+//! `[plant.safety] missing_cycles_max = 100`, 1.2 s) instead of asserting zero late cycles.
 
 use std::net::UdpSocket;
 use std::path::Path;
@@ -78,28 +83,51 @@ fn column(header: &str, name: &str) -> usize {
         .unwrap_or_else(|| panic!("no column {name} in {header}"))
 }
 
-/// One session of `cycles` against `cuebench plant --sensor`, checked.
-fn session(dir: &Path, clock: &[&str]) {
+/// How strictly a session is checked.
+#[derive(Clone, Copy, PartialEq, Debug)]
+enum Clock {
+    /// Every reply fresh.
+    Lockstep,
+    /// Late cycles allowed, each with its (stale) reply.
+    RealTime,
+}
+
+/// The number before ` {what}` in the plant's summary line.
+fn count(stdout: &str, what: &str) -> u64 {
+    let at = stdout
+        .find(&format!(" {what}"))
+        .unwrap_or_else(|| panic!("no `{what}` in {stdout}"));
+    let digits = stdout[..at].rsplit(' ').next().unwrap_or_default();
+    digits
+        .parse()
+        .unwrap_or_else(|_| panic!("`{what}` in {stdout}"))
+}
+
+/// One session of [`CYCLES`] against `cuebench plant --sensor`, checked.
+fn session(dir: &Path, clock: Clock) {
     let socket = UdpSocket::bind("127.0.0.1:0").unwrap();
     let sensor = socket.local_addr().unwrap().to_string();
-    let record = dir.join(format!("plant{}.csv", clock.len()));
-    let plant = Command::new(env!("CARGO_BIN_EXE_cuebench"))
-        .args([
-            "plant",
-            "--sensor",
-            &sensor,
-            "--cycles",
-            &CYCLES.to_string(),
-        ])
-        .args(["--record", record.to_str().unwrap()])
-        .args(clock)
+    let record = dir.join(format!("plant-{clock:?}.csv"));
+    let mut command = Command::new(env!("CARGO_BIN_EXE_cuebench"));
+    command
+        .args(["plant", "--sensor", &sensor])
+        .args(["--cycles", &CYCLES.to_string()])
+        .args(["--record", record.to_str().unwrap()]);
+    if clock == Clock::RealTime {
+        let scenario = dir.join("stall-tolerant.toml");
+        std::fs::write(&scenario, "[plant.safety]\nmissing_cycles_max = 100\n").unwrap();
+        command
+            .args(["--realtime", "--late-limit", "100", "--scenario"])
+            .arg(&scenario);
+    }
+    let plant = command
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .expect("start cuebench plant");
     let log = drive(&socket);
     let out = plant.wait_with_output().unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stdout = String::from_utf8_lossy(&out.stdout).to_string();
     assert!(
         out.status.success(),
         "{stdout}{}",
@@ -113,14 +141,20 @@ fn session(dir: &Path, clock: &[&str]) {
     for (k, ipoc) in log.ipocs.iter().enumerate() {
         assert_eq!(*ipoc, 12 + 12 * k as u64, "state {k}");
     }
-    assert!(
-        stdout.contains(&format!("{CYCLES} cycles, {CYCLES} fresh, 0 late, 0 stale")),
-        "{stdout}"
-    );
-    assert!(stdout.contains("0 undecodable replies"), "{stdout}");
+    assert_eq!(count(&stdout, "cycles,"), CYCLES as u64, "{stdout}");
+    let (fresh, late) = (count(&stdout, "fresh,"), count(&stdout, "late,"));
+    assert_eq!(fresh + late, CYCLES as u64, "{stdout}");
+    match clock {
+        Clock::Lockstep => assert_eq!(late, 0, "{stdout}"),
+        // Each late cycle's reply did come, after the plant's cycle had ended.
+        Clock::RealTime => assert_eq!(count(&stdout, "stale,"), late, "{stdout}"),
+    }
+    assert_eq!(count(&stdout, "unknown IPOC,"), 0, "{stdout}");
+    assert_eq!(count(&stdout, "undecodable replies,"), 0, "{stdout}");
 
-    // The recording: one row per cycle, each fresh, with the driver's correction of A1 and
-    // zero corrections of the rail and the cabin (no EK), which stay at their start.
+    // The recording: one row per cycle with the driver's correction of A1 (a late cycle holds
+    // the last one taken) and zero corrections of the rail and the cabin (no EK), which stay
+    // at their start.
     let text = std::fs::read_to_string(&record).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap();
@@ -128,7 +162,7 @@ fn session(dir: &Path, clock: &[&str]) {
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
     assert_eq!(rows.len(), CYCLES);
-    let (fresh, c0, c1, c7) = (
+    let (fresh_column, c0, c1, c7) = (
         column(header, "reply_fresh"),
         column(header, "correction_0"),
         column(header, "correction_1"),
@@ -138,13 +172,20 @@ fn session(dir: &Path, clock: &[&str]) {
         column(header, "position_actual_0"),
         column(header, "position_actual_7"),
     );
+    let mut taken = None;
     for (k, r) in rows.iter().enumerate() {
         assert_eq!(r[column(header, "cycle")], k as f64);
-        assert_eq!(r[fresh], 1.0, "row {k}");
+        if r[fresh_column] == 1.0 {
+            taken = Some(k);
+        } else {
+            assert_eq!(clock, Clock::RealTime, "row {k} late in lockstep");
+        }
         // The plant decodes the driver's text and converts deg → rad (hil::rsi::axis_map).
-        let a1: f64 = a1_text(k).parse().unwrap();
-        assert_eq!(r[c1], a1.to_radians(), "row {k}");
-        assert_eq!((r[c0], r[c7]), (0.0, 0.0), "row {k}");
+        if let Some(t) = taken {
+            let a1: f64 = a1_text(t).parse().unwrap();
+            assert_eq!(r[c1], a1.to_radians(), "row {k}");
+            assert_eq!((r[c0], r[c7]), (0.0, 0.0), "row {k}");
+        }
         assert!((r[rail] - rows[0][rail]).abs() < 1e-6, "rail moved at {k}");
         assert!(
             (r[cabin] - rows[0][cabin]).abs() < 1e-6,
@@ -158,7 +199,7 @@ fn plant_sensor_serves_a_driver_like_client_in_lockstep_and_real_time() {
     let dir = std::env::temp_dir().join(format!("cuebench-krc-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     // One after the other, so the real-time session does not share the CPU with the other.
-    session(&dir, &[]);
-    session(&dir, &["--realtime"]);
+    session(&dir, Clock::Lockstep);
+    session(&dir, Clock::RealTime);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -41,6 +41,11 @@ pub struct Args {
     /// Cycles to run (default: the scenario's duration).
     #[arg(long)]
     pub cycles: Option<u64>,
+    /// Consecutive late replies after which the protocol asks for a controlled stop (as the
+    /// `Timeout` of a KRC's RSI ETHERNET object). The emulator's own safety stops earlier,
+    /// after `[plant.safety] missing_cycles_max` missing commands.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub late_limit: u32,
     /// Protocol-level recording (CSV, flushed as it goes).
     #[arg(long)]
     pub record: Option<PathBuf>,
@@ -89,6 +94,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let mut settings = plant_node_settings(local, sensor, dt, cycles, args.realtime);
     settings.record = args.record.clone();
+    settings.server.late_limit = args.late_limit;
     let node = PlantNode::bind(settings).with_context(|| format!("binding {local}"))?;
     match sensor {
         Some(s) => eprintln!(

@@ -22,6 +22,10 @@ use super::flange_pose::FlangePose;
 pub struct PlantServer {
     plant: Plant,
     start: AxisVector,
+    /// Cycle period, s (`[plant] step_s × cycle_steps`).
+    cycle_s: f64,
+    /// The newest fresh command: its cycle and absolute position.
+    last_command: Option<(u64, AxisVector)>,
     flange: Option<FlangePose>,
     last: Option<CycleReport>,
     /// Rows of every cycle, when asked for (`keep_reports`).
@@ -42,9 +46,12 @@ impl PlantServer {
     pub fn new(plant: Plant, retention: ReportRetention) -> Self {
         let start = plant.position();
         let flange = FlangePose::new(plant.cms());
+        let cycle_s = plant.config().step_s * plant.config().cycle_steps as f64;
         Self {
             plant,
             start,
+            cycle_s,
+            last_command: None,
             flange,
             last: None,
             reports: match retention {
@@ -129,10 +136,19 @@ impl MotionServer for PlantServer {
             for (i, p) in position.iter_mut().enumerate() {
                 *p += c.position[i];
             }
-            let velocity = c
-                .velocity
-                .map(|v| AxisVector::from_column_slice(&v))
-                .unwrap_or_else(AxisVector::zeros);
+            // A client without `Vel` (the ROS drivers stream positions only): the rate is the
+            // backward difference to its previous fresh command, as a robot controller
+            // interpolates a position stream; zero velocity at every knot would need
+            // 6·Δ/T² of acceleration per segment (2.3 rad/s² at only 0.26 °/s).
+            let velocity = match (c.velocity, self.last_command) {
+                (Some(v), _) => AxisVector::from_column_slice(&v),
+                (None, Some((cycle, previous))) if outcome.cycle > cycle => {
+                    let elapsed = (outcome.cycle - cycle) as f64 * self.cycle_s;
+                    (position - previous) / elapsed
+                }
+                (None, _) => AxisVector::zeros(),
+            };
+            self.last_command = Some((outcome.cycle, position));
             AxisCommand { position, velocity }
         });
         let report = self.plant.cycle(command.as_ref());
