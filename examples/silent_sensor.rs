@@ -3,9 +3,12 @@
 //!     cargo run --release --example silent_sensor -- 127.0.0.1:49152 [ANSWERED]
 //!     taskset -c 1 target/release/cuebench plant --sensor 127.0.0.1:49152 --realtime
 //!
-//! It binds ADDR (start it first), answers the robot's first ANSWERED states (default 500,
-//! 6 s) like a ROS driver (six-axis `AK`, `<Stop>0</Stop>`, echoed `IPOC`) with 5°(1 − cos πt)
-//! on A1 and A2 (0.5 Hz, from rest, 16 °/s and 49 °/s² peak), then never answers again: the plant counts the
+//! It binds ADDR (start it first), answers the robot's first ANSWERED states (default 333,
+//! 4 s, when the motion is fastest) like a ROS driver (`AK`, `EK` for the rail, `<Stop>0</Stop>`,
+//! echoed `IPOC`) with 0.5 rad·(1 − cos(πt/8)) on A1 and 1 m·(1 − cos(πt/8)) on the rail (from
+//! rest; peaks 0.20 rad/s, 0.39 m/s, 0.08 rad/s², 0.15 m/s²: the emulator's interpolation of a
+//! position stream needs up to four times that at the start, still inside the limits), then
+//! never answers again: the plant counts the
 //! late cycles, stops under control and brakes to rest, and ends with `Stat S="2"`. The
 //! plant's summary gives the period (start to start) over the whole stop: `period while
 //! stopping p50/p99/max`. This process prints what it saw.
@@ -24,7 +27,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let address = args.next().unwrap_or_else(|| "127.0.0.1:49152".into());
     let answered: usize = match args.next() {
         Some(n) => n.parse().map_err(|e| format!("ANSWERED `{n}`: {e}"))?,
-        None => 500,
+        None => 333,
     };
     let socket =
         UdpSocket::bind(&address).map_err(|e| format!("binding the sensor at {address}: {e}"))?;
@@ -54,11 +57,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             continue;
         }
         let t = states as f64 * 0.012;
-        let a = 5.0 * (1.0 - (std::f64::consts::PI * t).cos());
+        let ramp = 1.0 - (std::f64::consts::PI / 8.0 * t).cos();
+        let (a, e1) = (0.5f64.to_degrees() * ramp, 1000.0 * ramp);
         let reply = format!(
-            "<Sen Type=\"ImFree\"><AK A1=\"{a:.6}\" A2=\"{a:.6}\" A3=\"0.000000\" \
-             A4=\"0.000000\" A5=\"0.000000\" A6=\"0.000000\" /><Stop>0</Stop>\
-             <IPOC>{ipoc}</IPOC></Sen>"
+            "<Sen Type=\"ImFree\"><AK A1=\"{a:.6}\" A2=\"0.000000\" A3=\"0.000000\" \
+             A4=\"0.000000\" A5=\"0.000000\" A6=\"0.000000\" /><EK E1=\"{e1:.6}\" \
+             E2=\"0.000000\" /><Stop>0</Stop><IPOC>{ipoc}</IPOC></Sen>"
         );
         socket.send_to(reply.as_bytes(), from)?;
     }

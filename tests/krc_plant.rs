@@ -34,8 +34,9 @@ struct DriverLog {
     last_stat: Option<u64>,
 }
 
-/// Serve the robot at `socket` until its last state (`Stat S="2"`), as a driver does.
-fn drive(socket: &UdpSocket) -> DriverLog {
+/// Serve the robot at `socket` until its last state (`Stat S="2"`), as a driver does; from the
+/// `stop_from`-th state on, the replies carry `<Stop>1</Stop>`.
+fn drive(socket: &UdpSocket, stop_from: Option<usize>) -> DriverLog {
     socket
         .set_read_timeout(Some(Duration::from_secs(60)))
         .unwrap();
@@ -64,9 +65,10 @@ fn drive(socket: &UdpSocket) -> DriverLog {
             return log;
         }
         let k = log.ipocs.len() - 1;
+        let stop = u8::from(stop_from.is_some_and(|s| k >= s));
         let reply = format!(
             "<Sen Type=\"ImFree\"><AK A1=\"{}\" A2=\"0.000000\" A3=\"0.000000\" \
-             A4=\"0.000000\" A5=\"0.000000\" A6=\"0.000000\" /><Stop>0</Stop>\
+             A4=\"0.000000\" A5=\"0.000000\" A6=\"0.000000\" /><Stop>{stop}</Stop>\
              <IPOC>{}</IPOC></Sen>",
             a1_text(k),
             view.ipoc
@@ -125,7 +127,7 @@ fn session(dir: &Path, clock: Clock) {
         .stderr(Stdio::piped())
         .spawn()
         .expect("start cuebench plant");
-    let log = drive(&socket);
+    let log = drive(&socket, None);
     let out = plant.wait_with_output().unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout).to_string();
     assert!(
@@ -158,10 +160,16 @@ fn session(dir: &Path, clock: Clock) {
     let text = std::fs::read_to_string(&record).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap();
-    let rows: Vec<Vec<f64>> = lines
+    let mut rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
-    assert_eq!(rows.len(), CYCLES);
+    // After the cycles, the final state as sent (issue 21): status 2, no correction applied.
+    assert_eq!(rows.len(), CYCLES + 1);
+    let last = rows.pop().unwrap();
+    assert_eq!(last[column(header, "status")], 2.0);
+    assert_eq!(last[column(header, "cycle")], CYCLES as f64);
+    assert_eq!(last[column(header, "ipoc")], log.ipocs[CYCLES] as f64);
+    assert!(last[column(header, "correction_1")].is_nan());
     let (fresh_column, c0, c1, c7) = (
         column(header, "reply_fresh"),
         column(header, "correction_0"),
@@ -201,5 +209,54 @@ fn plant_sensor_serves_a_driver_like_client_in_lockstep_and_real_time() {
     // One after the other, so the real-time session does not share the CPU with the other.
     session(&dir, Clock::Lockstep);
     session(&dir, Clock::RealTime);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A driver's `<Stop>1</Stop>` (from state 200 on) brakes the plant to rest and ends the
+/// session; the recording gives the reason code (2, `hil::runtime::STOP_SENSOR`) on the row of
+/// the cycle where the stop began and nowhere else, and ends with the final state.
+#[test]
+fn a_driver_stop_brakes_the_plant_and_the_record_says_where_it_began() {
+    let dir = std::env::temp_dir().join(format!("cuebench-krc-stop-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let socket = UdpSocket::bind("127.0.0.1:0").unwrap();
+    let sensor = socket.local_addr().unwrap().to_string();
+    let record = dir.join("plant.csv");
+    let plant = Command::new(env!("CARGO_BIN_EXE_cuebench"))
+        .args(["plant", "--sensor", &sensor, "--cycles", "1000"])
+        .args(["--record", record.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start cuebench plant");
+    let log = drive(&socket, Some(200));
+    let out = plant.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout).to_string();
+    assert!(out.status.success(), "{stdout}");
+    assert!(stdout.contains("reason: Requested"), "{stdout}");
+    let text = std::fs::read_to_string(&record).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let (stop, status) = (column(header, "stop"), column(header, "status"));
+    // States 0..=N answered, N + 1 rows of cycles and the final state.
+    assert_eq!(rows.len(), log.ipocs.len());
+    let stops: Vec<(usize, f64)> = rows
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r[stop] != 0.0)
+        .map(|(k, r)| (k, r[stop]))
+        .collect();
+    assert_eq!(stops, vec![(200, hil::runtime::STOP_SENSOR)]);
+    // Braking A1 from at most 0.26 °/s (4.6e-3 rad/s) at 0.9 × 1.6762 rad/s² takes 3 ms:
+    // the plant is at rest within the stop's cycle or the next, and the session ends with the
+    // final state; any state sent in between says "stopping".
+    assert_eq!(rows[200][status], 0.0);
+    assert!((202..=203).contains(&rows.len()), "{} rows", rows.len());
+    let (last, braking) = rows[201..].split_last().unwrap();
+    assert!(braking.iter().all(|r| r[status] == 1.0));
+    assert_eq!(last[status], 2.0);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -75,7 +75,11 @@ fn two_processes_lockstep_5000_cycles_twice_identical() {
         );
         files.push(std::fs::read(path).unwrap());
     }
-    assert_eq!(String::from_utf8_lossy(&files[0]).lines().count(), 5001);
+    // Header, a row per cycle, and the final state the plant sent (status 2).
+    let text = String::from_utf8_lossy(&files[0]).to_string();
+    assert_eq!(text.lines().count(), 5002);
+    let last = text.lines().last().unwrap();
+    assert_eq!(last.split(',').next_back(), Some("2"), "{last}");
     assert!(files[0] == files[1], "recordings differ");
 }
 

@@ -24,8 +24,9 @@ pub struct PlantServer {
     start: AxisVector,
     /// Cycle period, s (`[plant] step_s × cycle_steps`).
     cycle_s: f64,
-    /// The newest fresh command: its cycle and absolute position.
-    last_command: Option<(u64, AxisVector)>,
+    /// The position the plant was last told to hold and the cycle from whose start it held
+    /// it: the start pose from cycle 0, then each fresh command from the cycle after it.
+    last_command: (u64, AxisVector),
     flange: Option<FlangePose>,
     last: Option<CycleReport>,
     /// Rows of every cycle, when asked for (`keep_reports`).
@@ -51,7 +52,7 @@ impl PlantServer {
             plant,
             start,
             cycle_s,
-            last_command: None,
+            last_command: (0, start),
             flange,
             last: None,
             reports: match retention {
@@ -140,15 +141,16 @@ impl MotionServer for PlantServer {
             // backward difference to its previous fresh command, as a robot controller
             // interpolates a position stream; zero velocity at every knot would need
             // 6·Δ/T² of acceleration per segment (2.3 rad/s² at only 0.26 °/s).
-            let velocity = match (c.velocity, self.last_command) {
-                (Some(v), _) => AxisVector::from_column_slice(&v),
-                (None, Some((cycle, previous))) if outcome.cycle > cycle => {
-                    let elapsed = (outcome.cycle - cycle) as f64 * self.cycle_s;
+            let (since, previous) = self.last_command;
+            let velocity = match c.velocity {
+                Some(v) => AxisVector::from_column_slice(&v),
+                None if outcome.cycle + 1 > since => {
+                    let elapsed = (outcome.cycle + 1 - since) as f64 * self.cycle_s;
                     (position - previous) / elapsed
                 }
-                (None, _) => AxisVector::zeros(),
+                None => AxisVector::zeros(),
             };
-            self.last_command = Some((outcome.cycle, position));
+            self.last_command = (outcome.cycle + 1, position);
             AxisCommand { position, velocity }
         });
         let report = self.plant.cycle(command.as_ref());

@@ -95,6 +95,22 @@ fn free_loopback_port() -> std::io::Result<SocketAddr> {
     UdpSocket::bind("127.0.0.1:0")?.local_addr()
 }
 
+/// Whether the plant recording's last row is the final state it sent (`status` 2, issue 21).
+fn final_state_check(path: &Path) -> Check {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let mut lines = text.lines();
+    let status = lines.next().and_then(|header| {
+        let column = header.split(',').position(|c| c.starts_with("status ["))?;
+        let last = lines.last()?;
+        last.split(',').nth(column)?.parse::<f64>().ok()
+    });
+    Check::new(
+        "plant recording ends with the final state",
+        status == Some(2.0),
+        format!("last row status {status:?}, 2 expected"),
+    )
+}
+
 /// Runs the scenario with `binary` (the `cuebench` executable) as the controller process.
 pub fn run_killed_controller(
     scenario: &Scenario,
@@ -224,9 +240,16 @@ pub fn run_killed_controller(
     run.figures
         .push(Figure::count("cycles_late", plant_report.server.late));
     run.figures.extend(evidence.figures());
-    let (f, c) = recording_evidence("plant", &check_recording(&plant_csv), plant_report.cycles);
-    run.figures.extend(f);
+    // The plant node records a row per cycle applied, then its final state (`status` 2):
+    // `plant_rows` counts the cycle rows, as for every other scenario.
+    let plant_check = check_recording(&plant_csv);
+    let (_, c) = recording_evidence("plant", &plant_check, plant_report.cycles + 1);
+    run.figures.push(Figure::count(
+        "plant_rows",
+        plant_check.rows.saturating_sub(1),
+    ));
     run.checks.push(c);
+    run.checks.push(final_state_check(&plant_csv));
     // The child answered states 0..=kill_after, each recorded before its reply was sent.
     let (f, c) = recording_evidence("controller", &check_recording(&child_csv), kill_after + 1);
     run.figures.extend(f);

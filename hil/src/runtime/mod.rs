@@ -12,5 +12,8 @@ pub use mpmca_node::{MpmcaNode, MpmcaNodeSettings, MpmcaReport, ReferenceLink, R
 pub use node_error::NodeError;
 pub use node_traits::{MotionClient, MotionServer, ReferenceSource, ServerControl};
 pub use pacing::Pacing;
-pub use plant_node::{PlantNode, PlantNodeSettings, PlantReport, PLANT_RECORD_COLUMNS};
+pub use plant_node::{
+    PlantNode, PlantNodeSettings, PlantReport, PLANT_RECORD_COLUMNS, STOP_LATE_REPLIES, STOP_PLANT,
+    STOP_SENSOR,
+};
 pub use vehicle_node::{VehicleNode, VehicleNodeSettings, VehicleReport};

@@ -68,7 +68,11 @@ impl Default for PlantNodeSettings {
 }
 
 /// Columns of the plant node's recording: protocol-level facts only (the root package records
-/// the physics itself). Axis order [rail, A1..A6, cabin]; rail in m, the others in rad.
+/// the physics itself). Axis order [rail, A1..A6, cabin]; rail in m, the others in rad. One
+/// row per state sent: each cycle's row once it resolved, then the final state (`status` 2,
+/// `reply_fresh` 0, corrections NaN: none is applied to it). `stop` is the reason code on the
+/// row of the cycle where the stop began, 0 elsewhere: [`STOP_LATE_REPLIES`],
+/// [`STOP_SENSOR`], [`STOP_PLANT`].
 pub const PLANT_RECORD_COLUMNS: [Column; 23] = [
     Column {
         name: "cycle",
@@ -164,6 +168,14 @@ pub const PLANT_RECORD_COLUMNS: [Column; 23] = [
     },
 ];
 
+/// `stop` code: the protocol's late limit (`StopReason::LateReplies`).
+pub const STOP_LATE_REPLIES: f64 = 1.0;
+/// `stop` code: the sensor's `<Stop>1</Stop>` (`StopReason::SensorStop`).
+pub const STOP_SENSOR: f64 = 2.0;
+/// `stop` code: the plant's own safety layer (its status left `Running` during the cycle:
+/// missing commands, a limit, clearance; the plant's report says which).
+pub const STOP_PLANT: f64 = 3.0;
+
 /// What a plant run did.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlantReport {
@@ -253,6 +265,8 @@ impl PlantNode {
         let mut period = CycleJitter::with_capacity(capacity);
         let mut period_stopping = CycleJitter::with_capacity(0);
         let mut stopping = false;
+        // Whether a stop began (recorded once, on its row).
+        let mut plant_stopped = false;
         let mut previous_start: Option<Duration> = None;
         let mut overruns = 0;
         let mut stop = None;
@@ -290,23 +304,54 @@ impl PlantNode {
             let outcome = self.wait_for_outcome(&mut server, &clock, &mut stop, next_due)?;
             cycles += 1;
             let control = plant.apply(&outcome);
+            let stop_code = match outcome.stop {
+                _ if plant_stopped => 0.0,
+                Some(StopReason::LateReplies { .. }) => STOP_LATE_REPLIES,
+                Some(StopReason::SensorStop) => STOP_SENSOR,
+                None if plant.status() != PlantStatus::Running => STOP_PLANT,
+                None => 0.0,
+            };
+            plant_stopped |= stop_code != 0.0 || plant.status() != PlantStatus::Running;
             if let Some(r) = recorder.as_mut() {
-                fill_row(&mut row, &outcome, &state.position_actual, status);
+                fill_row(
+                    &mut row,
+                    &outcome,
+                    &state.position_actual,
+                    status,
+                    stop_code,
+                );
                 r.row(&row)?;
             }
             if control == ServerControl::Finish {
                 break;
             }
         }
-        // Last state, marked ended, so the controller leaves cleanly.
+        // Last state, marked ended, so the controller leaves cleanly; recorded as sent.
         let k = server.next_cycle();
         let state = plant.state(k);
-        if server
-            .send_state(clock.now(), &state, PlantStatus::Ended)
-            .is_ok()
-        {
+        if let Ok(ipoc) = server.send_state(clock.now(), &state, PlantStatus::Ended) {
             if let Some(t) = server.poll_transmit() {
                 self.transport.send(&t)?;
+            }
+            if let Some(r) = recorder.as_mut() {
+                let stats = server.stats();
+                let last = CycleOutcome {
+                    cycle: k,
+                    ipoc,
+                    correction: None,
+                    fresh: false,
+                    consecutive_late: 0,
+                    total_late: stats.late,
+                    stop: None,
+                };
+                fill_row(
+                    &mut row,
+                    &last,
+                    &state.position_actual,
+                    PlantStatus::Ended,
+                    0.0,
+                );
+                r.row(&row)?;
             }
         }
         if let Some(r) = recorder.as_mut() {
@@ -404,13 +449,19 @@ impl PlantNode {
     }
 }
 
-fn fill_row(row: &mut [f64; 23], o: &CycleOutcome, q: &[f64; AXIS_COUNT], status: PlantStatus) {
+fn fill_row(
+    row: &mut [f64; 23],
+    o: &CycleOutcome,
+    q: &[f64; AXIS_COUNT],
+    status: PlantStatus,
+    stop_code: f64,
+) {
     row[0] = o.cycle as f64;
     row[1] = o.ipoc as f64;
     row[2] = f64::from(u8::from(o.fresh));
     row[3] = f64::from(o.consecutive_late);
     row[4] = o.total_late as f64;
-    row[5] = f64::from(u8::from(o.stop.is_some()));
+    row[5] = stop_code;
     row[6..14].copy_from_slice(q);
     match &o.correction {
         Some(c) => row[14..22].copy_from_slice(&c.position),
