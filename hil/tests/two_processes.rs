@@ -86,7 +86,12 @@ fn two_processes_lockstep_5000_cycles_twice_identical() {
 #[test]
 fn two_processes_real_time_and_a_silent_controller_stops_the_plant() {
     // 200 real-time cycles at 4 ms; the controller answers 50 states, then falls silent: the
-    // plant must stop at cycle 50 + late_limit − 1 = 54 (late cycles 50..=54).
+    // plant must stop at the late limit (5) after the last cycle it got a fresh reply for.
+    // That cycle is 49 on an idle machine; on a loaded one the plant's 4 ms clock runs on
+    // while the controller lags, which skips states (it answers the newest), so the cycle is
+    // read from the plant's recording instead of assumed.
+    let path = temp("silent.csv");
+    let p = path.to_str().unwrap().to_string();
     let (plant, mpmca) = run(
         &[
             "--cycles",
@@ -97,16 +102,27 @@ fn two_processes_real_time_and_a_silent_controller_stops_the_plant() {
             "4",
             "--late-limit",
             "5",
+            "--record",
+            &p,
         ],
         &["--stop-replying-after", "50"],
     );
     assert_eq!(field(&plant, "cycles"), 200);
     assert_eq!(field(&plant, "fresh") + field(&plant, "late"), 200);
     assert!(field(&plant, "fresh") <= 50);
-    // On a loaded machine a reply may miss its 4 ms deadline before cycle 50, which starts
-    // the count earlier. The stop can also come later: a state the controller never answers
-    // (seen with stale 0, fresh 50, stop 55 and scheduler jitter p50 340 ms: it skipped one)
-    // moves its 50th reply to cycle 51. Up to five such skips are allowed.
-    assert!((4..=59).contains(&field(&plant, "stop")), "{plant}");
     assert!(field(&mpmca, "replies") <= 50);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let fresh = header
+        .split(',')
+        .position(|c| c.starts_with("reply_fresh"))
+        .unwrap();
+    let last_fresh = lines
+        .filter(|l| l.split(',').nth(fresh) == Some("1"))
+        .map(|l| l.split(',').next().unwrap().parse::<i64>().unwrap())
+        .max()
+        .expect("some cycle was answered");
+    // Late cycles last_fresh + 1 ..= last_fresh + 5; the 5th reaches the limit.
+    assert_eq!(field(&plant, "stop"), last_fresh + 5, "{plant}");
 }
