@@ -118,8 +118,13 @@ fn lockstep_5000_cycles_twice_gives_identical_recordings() {
     }
     let a = std::fs::read(&paths[0]).unwrap();
     let b = std::fs::read(&paths[1]).unwrap();
-    // Header + 5000 rows.
-    assert_eq!(String::from_utf8_lossy(&a).lines().count(), 5001);
+    // Header + 5000 rows + the final state sent (status 2, the last column).
+    let text = String::from_utf8_lossy(&a).to_string();
+    assert_eq!(text.lines().count(), 5002);
+    assert_eq!(
+        text.lines().last().unwrap().split(',').next_back(),
+        Some("2")
+    );
     assert!(a == b, "lockstep recordings differ");
 }
 
