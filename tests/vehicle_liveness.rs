@@ -39,18 +39,20 @@ fn a_dead_vehicle_ends_a_lockstep_session_with_a_washed_out_controlled_stop() {
     let mut client =
         build_controller(&scenario, &parts, start, Box::new(|_: &CycleRecord| {})).unwrap();
     let loopback = SocketAddr::from(([127, 0, 0, 1], 0));
-    let mut plant_settings = plant_node_settings(loopback, dt, cycles, false);
+    // Robot-initiated, as every session: the MPMCA listens, the plant sends to it.
+    let mpmca_node = MpmcaNode::bind(with_vehicle_liveness(
+        mpmca_node_settings(loopback, None, loopback, false),
+        &scenario,
+        dt,
+    ))
+    .unwrap();
+    let sensor = mpmca_node.motion_addr().unwrap();
+    let mut plant_settings = plant_node_settings(loopback, Some(sensor), dt, cycles, false);
     // The lockstep plant's dead-peer guard (the session default is 60 s).
     plant_settings.pacing = Pacing::Lockstep {
         reply_timeout: Duration::from_secs(1),
     };
     let plant_node = PlantNode::bind(plant_settings).unwrap();
-    let mpmca_node = MpmcaNode::bind(with_vehicle_liveness(
-        mpmca_node_settings(loopback, plant_node.local_addr().unwrap(), loopback, false),
-        &scenario,
-        dt,
-    ))
-    .unwrap();
     let mpmca_reference = mpmca_node.reference_addr().unwrap().unwrap();
     let vehicle = UdpSocket::bind(loopback).unwrap();
     vehicle

@@ -8,16 +8,26 @@
 //! previous cycle ([`Plant::position_setpoint`], absolute axis positions): the last accepted
 //! command, or its constant-velocity extrapolation after a late cycle. With `Delay D` they
 //! tell the controller where the plant really is when its own set-point was not taken.
+//! `RIst`/`RSol` carry the flange pose at the measured and the set-point positions
+//! ([`FlangePose`], from the kinematic model), as a KRC reports them.
 
 use hil::rsi::{CycleOutcome, ImuSample, PlantStatus as WireStatus, RobotState};
 use hil::runtime::{MotionServer, ServerControl};
 use models::cms::AxisVector;
 use plant::{AxisCommand, CycleReport, Plant, PlantStatus, RunSummary};
 
+use super::flange_pose::FlangePose;
+
 /// The plant, its start pose and its newest report.
 pub struct PlantServer {
     plant: Plant,
     start: AxisVector,
+    /// Cycle period, s (`[plant] step_s × cycle_steps`).
+    cycle_s: f64,
+    /// The position the plant was last told to hold and the cycle from whose start it held
+    /// it: the start pose from cycle 0, then each fresh command from the cycle after it.
+    last_command: (u64, AxisVector),
+    flange: Option<FlangePose>,
     last: Option<CycleReport>,
     /// Rows of every cycle, when asked for (`keep_reports`).
     reports: Option<Vec<CycleReport>>,
@@ -36,9 +46,14 @@ impl PlantServer {
     /// Wraps `plant`; the session's start position is the plant's current position.
     pub fn new(plant: Plant, retention: ReportRetention) -> Self {
         let start = plant.position();
+        let flange = FlangePose::new(plant.cms());
+        let cycle_s = plant.config().step_s * plant.config().cycle_steps as f64;
         Self {
             plant,
             start,
+            cycle_s,
+            last_command: (0, start),
+            flange,
             last: None,
             reports: match retention {
                 ReportRetention::Newest => None,
@@ -89,10 +104,13 @@ impl MotionServer for PlantServer {
             ),
             None => (self.plant.position(), None),
         };
+        let setpoint = self.plant.position_setpoint();
         state.position_actual.copy_from_slice(position.as_slice());
-        state
-            .position_setpoint
-            .copy_from_slice(self.plant.position_setpoint().as_slice());
+        state.position_setpoint.copy_from_slice(setpoint.as_slice());
+        if let Some(f) = &mut self.flange {
+            state.cartesian_actual = f.pose(&position);
+            state.cartesian_setpoint = f.pose(&setpoint);
+        }
         state.imu = imu.or(Some(ImuSample {
             specific_force: [0.0, 0.0, models::helicopter::GRAVITY],
             angular_rate: [0.0; 3],
@@ -119,10 +137,20 @@ impl MotionServer for PlantServer {
             for (i, p) in position.iter_mut().enumerate() {
                 *p += c.position[i];
             }
-            let velocity = c
-                .velocity
-                .map(|v| AxisVector::from_column_slice(&v))
-                .unwrap_or_else(AxisVector::zeros);
+            // A client without `Vel` (the ROS drivers stream positions only): the rate is the
+            // backward difference to its previous fresh command, as a robot controller
+            // interpolates a position stream; zero velocity at every knot would need
+            // 6·Δ/T² of acceleration per segment (2.3 rad/s² at only 0.26 °/s).
+            let (since, previous) = self.last_command;
+            let velocity = match c.velocity {
+                Some(v) => AxisVector::from_column_slice(&v),
+                None if outcome.cycle + 1 > since => {
+                    let elapsed = (outcome.cycle + 1 - since) as f64 * self.cycle_s;
+                    (position - previous) / elapsed
+                }
+                None => AxisVector::zeros(),
+            };
+            self.last_command = (outcome.cycle + 1, position);
             AxisCommand { position, velocity }
         });
         let report = self.plant.cycle(command.as_ref());

@@ -95,6 +95,22 @@ fn free_loopback_port() -> std::io::Result<SocketAddr> {
     UdpSocket::bind("127.0.0.1:0")?.local_addr()
 }
 
+/// Whether the plant recording's last row is the final state it sent (`status` 2, issue 21).
+fn final_state_check(path: &Path) -> Check {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let mut lines = text.lines();
+    let status = lines.next().and_then(|header| {
+        let column = header.split(',').position(|c| c.starts_with("status ["))?;
+        let last = lines.last()?;
+        last.split(',').nth(column)?.parse::<f64>().ok()
+    });
+    Check::new(
+        "plant recording ends with the final state",
+        status == Some(2.0),
+        format!("last row status {status:?}, 2 expected"),
+    )
+}
+
 /// Runs the scenario with `binary` (the `cuebench` executable) as the controller process.
 pub fn run_killed_controller(
     scenario: &Scenario,
@@ -117,14 +133,22 @@ pub fn run_killed_controller(
 
     let mut server = build_plant_server(scenario, &parts, ReportRetention::All)?;
     let loopback = SocketAddr::from(([127, 0, 0, 1], 0));
-    let mut settings = plant_node_settings(loopback, dt, cycles + STOP_GUARD_CYCLES, false);
+    // Robot-initiated, as `run`: the child binds `sensor_addr` and waits; the plant sends its
+    // first state there (repeated until the child answers, so the start order does not matter).
+    let sensor_addr = free_loopback_port().context("finding a free port")?;
+    let mut settings = plant_node_settings(
+        loopback,
+        Some(sensor_addr),
+        dt,
+        cycles + STOP_GUARD_CYCLES,
+        false,
+    );
     settings.pacing = Pacing::Lockstep {
         reply_timeout: KILL_REPLY_TIMEOUT,
     };
     settings.record = Some(plant_csv.clone());
     settings.accept_timeout = Duration::from_secs(60);
     let plant_node = PlantNode::bind(settings).context("binding the plant node")?;
-    let plant_addr = plant_node.local_addr()?;
     let reference_addr = free_loopback_port().context("finding a free port")?;
     let mut source = build_vehicle_source(scenario, dt, cycles)?;
     let mut vehicle_settings = vehicle_node_settings(reference_addr, cycles, false);
@@ -137,8 +161,8 @@ pub fn run_killed_controller(
         .with_context(|| format!("creating {}", child_log.display()))?;
     let mut child = Command::new(binary)
         .arg("mpmca")
-        .arg("--cms")
-        .arg(plant_addr.to_string())
+        .arg("--rsi-listen")
+        .arg(sensor_addr.to_string())
         .arg("--reference")
         .arg(reference_addr.to_string())
         .arg("--scenario")
@@ -216,9 +240,16 @@ pub fn run_killed_controller(
     run.figures
         .push(Figure::count("cycles_late", plant_report.server.late));
     run.figures.extend(evidence.figures());
-    let (f, c) = recording_evidence("plant", &check_recording(&plant_csv), plant_report.cycles);
-    run.figures.extend(f);
+    // The plant node records a row per cycle applied, then its final state (`status` 2):
+    // `plant_rows` counts the cycle rows, as for every other scenario.
+    let plant_check = check_recording(&plant_csv);
+    let (_, c) = recording_evidence("plant", &plant_check, plant_report.cycles + 1);
+    run.figures.push(Figure::count(
+        "plant_rows",
+        plant_check.rows.saturating_sub(1),
+    ));
     run.checks.push(c);
+    run.checks.push(final_state_check(&plant_csv));
     // The child answered states 0..=kill_after, each recorded before its reply was sent.
     let (f, c) = recording_evidence("controller", &check_recording(&child_csv), kill_after + 1);
     run.figures.extend(f);
