@@ -659,6 +659,7 @@ impl QpSolver for AlmSolver {
                 }
                 let columns_start = clock.now();
                 self.ensure_columns(qp);
+                report.correction_columns += new_columns;
                 let step_start = clock.now();
                 if new_columns > 0 {
                     let per_column = step_start.saturating_sub(columns_start) / new_columns as u32;

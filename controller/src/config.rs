@@ -228,12 +228,21 @@ pub struct FallbackSettings {
     /// Consecutive failed cycles during which the shifted previous plan is followed; after that
     /// the controller brakes every axis to rest. Default 5 (60 ms at 12 ms).
     pub cycles_before_braking: usize,
+    /// Real-time-iteration semantics on a time-budget overrun: when the solve ran out of time
+    /// after at least one Newton step of this cycle and left a finite iterate, apply that
+    /// unfinished iterate's first step (through the safety filter, like every set-point)
+    /// instead of the shifted previous plan, and follow it as the plan. Its dynamics hold
+    /// exactly; its bounds hold up to the solver's current residual, and the safety filter
+    /// keeps the applied step inside the limits and stoppable. A cycle that applies an iterate
+    /// does not count as failed. Default false (the paper's fallback chain).
+    pub apply_iterate: bool,
 }
 
 impl Default for FallbackSettings {
     fn default() -> Self {
         Self {
             cycles_before_braking: 5,
+            apply_iterate: false,
         }
     }
 }

@@ -107,6 +107,53 @@ fn cholesky(a: &[[f64; NU]; NU]) -> Option<InputCholesky> {
     Some(f)
 }
 
+/// Floating-point operations (a multiply-add counts 2) of one stage of [`Riccati::factor`],
+/// counted from its loops: the work a GFLOP/s figure of the factorisation divides by. Per term,
+/// in the order the loop body does them (N_OM = 6 dense OM rows, block starts 0, IV, IO):
+/// - F = PA: NX columns of N_OM axpys of length NX, plus the dt·P[:, j − IV] axpy of the IV
+///   velocity columns;
+/// - G = PB: NU columns of h·P[:, i] + dt·P[:, IV + i] (two multiplies and an add per row) and
+///   N_OM axpys, each of length NX;
+/// - H_xx = Q + A'F from each column's block start: N_OM axpys of NX − start rows, plus the
+///   double-integrator sums (one add on each position row and a multiply and two adds on each
+///   velocity row that lie at or below the block start);
+/// - H_ux' = S' + B'F: NX columns of NU (two multiplies and two adds) and N_OM axpys of NU;
+/// - H_uu = R + B'G: NU columns of NU (two multiplies and two adds) and N_OM axpys of NU, then the
+///   symmetrisation (an add and a multiply per pair) and the input shift;
+/// - the NU×NU Cholesky factor: Σ_j (j multiply-adds for the diagonal, (NU − 1 − j)(j
+///   multiply-adds + one multiply) below it);
+/// - M = L⁻¹H_ux and K = −L'⁻¹M: NU(NU − 1)/2 axpys of length NX each, plus an NX-long scaling
+///   per row (and the negation of K's rows);
+/// - P's affine term P_{k+1}c_om: N_OM axpys of NX;
+/// - P = H_xx − M'M from each column's block start: NU axpys of NX − start rows, plus the
+///   NX diagonal shifts.
+///
+/// The finiteness check, the mirroring copies and the brake-row terms (at most 4 entries per
+/// braking row with a weight) are not counted.
+pub const fn factor_flops_per_stage() -> usize {
+    let axpy = 2;
+    // Rows from each column's block start, summed over the NX columns.
+    let block_rows = IV * NX + (IO - IV) * (NX - IV) + (NX - IO) * (NX - IO);
+    let f = NX * N_OM * NX * axpy + (IO - IV) * NX * axpy;
+    let g = NU * NX * (3 + N_OM * axpy);
+    // Position-block columns see both double-integrator row groups, velocity-block columns
+    // only the velocity rows, OM columns neither.
+    let hxx = N_OM * block_rows * axpy + IV * (N_AXES + 3 * N_AXES) + (IO - IV) * 3 * N_AXES;
+    let hux = NX * (NU * 2 * axpy + N_OM * NU * axpy);
+    let huu = NU * (NU * 2 * axpy + N_OM * NU * axpy) + NU * (NU - 1) + NU;
+    let mut chol = 0;
+    let mut j = 0;
+    while j < NU {
+        chol += j * axpy + (NU - 1 - j) * (j * axpy + 1);
+        j += 1;
+    }
+    let tri = NU * (NU - 1) / 2 * NX * axpy + NU * NX;
+    let m_and_k = 2 * tri + NU * NX;
+    let p_c = N_OM * NX * axpy;
+    let p = NU * block_rows * axpy + NX;
+    f + g + hxx + hux + huu + chol + m_and_k + p_c + p
+}
+
 /// Factorisation storage, allocated once for `n` stages.
 #[derive(Clone, Debug)]
 pub struct Riccati {
@@ -497,4 +544,17 @@ pub fn lq_stationarity_residual(qp: &StageQp, x: &[StateVector], u: &[InputVecto
         nu = c.q * x[k] + c.s * u[k] + c.qv + qp.dynamics[k].at_mul(&nu);
     }
     worst
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_factorisation_flop_count_matches_the_hand_count() {
+        // By hand from the loops at NX = 22, NU = 8, N_OM = 6 (block rows 8·22 + 8·14 + 6·6 =
+        // 324): F 5808 + 352, G 8·22·15 = 2640, H_xx 3888 + 448, H_ux 22·128 = 2816, H_uu
+        // 1024 + 56 + 8, Cholesky 196, M and K 2·1408 + 176, P c 264, P 5184 + 22.
+        assert_eq!(factor_flops_per_stage(), 25_698);
+    }
 }

@@ -37,6 +37,9 @@ pub struct CycleInput<'a> {
 pub enum PlanSource {
     /// This cycle's converged QP solution.
     Solved,
+    /// This cycle's unfinished QP iterate (the solve ran out of time after at least one Newton
+    /// step; only with `fallback.apply_iterate`).
+    Iterate,
     /// The shifted previous plan (the solve failed).
     ShiftedPlan,
     /// The braking plan (too many failed cycles, or an unstoppable measured state).
@@ -150,6 +153,7 @@ impl<M: OutputModel> Mpmca<M> {
             status: SolveStatus::Converged,
             iterations: 0,
             factorisations: 0,
+            correction_columns: 0,
             solve_time: Duration::ZERO,
             primal_residual: 0.0,
             dual_residual: 0.0,
@@ -416,10 +420,20 @@ impl<M: OutputModel> Mpmca<M> {
         let solved_at = clock.now();
         let mut braking_time = None;
         let converged = report.status == SolveStatus::Converged && self.work.is_finite();
+        // `iterate_valid`: finite primal and duals, and the status was out of time or of
+        // iterations; only a budget overrun after a step of this cycle is applied.
+        let apply_iterate = self.config.fallback.apply_iterate
+            && report.status == SolveStatus::OutOfTime
+            && report.iterations > 0
+            && self.iterate_valid;
         let source = if converged {
             self.failed_cycles = 0;
             std::mem::swap(&mut self.plan, &mut self.work);
             PlanSource::Solved
+        } else if apply_iterate {
+            self.failed_cycles = 0;
+            std::mem::swap(&mut self.plan, &mut self.work);
+            PlanSource::Iterate
         } else {
             self.failed_cycles += 1;
             if self.failed_cycles <= self.config.fallback.cycles_before_braking && stoppable {
@@ -434,7 +448,7 @@ impl<M: OutputModel> Mpmca<M> {
                 PlanSource::Braking
             }
         };
-        if source != PlanSource::Solved {
+        if !matches!(source, PlanSource::Solved | PlanSource::Iterate) {
             // The plan's multipliers belong to no solve now (an unfinished iterate keeps its
             // own in `iterate`).
             for d in self.plan.dual_u.iter_mut() {
@@ -461,7 +475,7 @@ impl<M: OutputModel> Mpmca<M> {
             let (x, u) = (&self.plan.x[k], &self.plan.u[k]);
             let y = if k == 0 {
                 jac0.y
-            } else if source == PlanSource::Solved {
+            } else if matches!(source, PlanSource::Solved | PlanSource::Iterate) {
                 self.lin[k].eval(x, u)
             } else {
                 self.plan_y[k]

@@ -29,6 +29,9 @@ pub struct SolveReport {
     pub iterations: usize,
     /// Matrix factorisations performed.
     pub factorisations: usize,
+    /// Low-rank correction columns computed (the ALM's homogeneous Riccati solves, one per
+    /// changed row; 0 for solvers without them).
+    pub correction_columns: usize,
     /// Wall time of the solve by the injected clock.
     pub solve_time: Duration,
     /// Final primal residual (∞-norm, constraint units).
@@ -46,6 +49,7 @@ impl SolveReport {
             status: SolveStatus::NonFinite,
             iterations: 0,
             factorisations: 0,
+            correction_columns: 0,
             solve_time: Duration::ZERO,
             primal_residual: f64::NAN,
             dual_residual: f64::NAN,

@@ -8,8 +8,8 @@ use std::time::Duration;
 use controller::dims::*;
 use controller::qp::{QpSolution, StageQp};
 use controller::{
-    AdmmSettings, AdmmSolver, Clock, CycleInput, ManualClock, Mpmca, PlanSource, QpSolver,
-    SafetyFilter, SolveReport, SolveStatus, StandInModel,
+    AdmmSettings, AdmmSolver, AlmSettings, AlmSolver, AxisSetpoint, Clock, CycleInput, ManualClock,
+    Mpmca, PlanSource, QpSolver, SafetyFilter, SolveReport, SolveStatus, StandInModel,
 };
 
 /// A solver that converges normally for the first `good` solves, then fails with `status`,
@@ -191,4 +191,106 @@ fn out_of_time_is_reported_and_falls_back() {
     assert_eq!(out.source, PlanSource::ShiftedPlan);
     // The shifted initial plan is all-zero accelerations from rest: the robot holds still.
     assert_eq!(out.setpoint.acceleration, [0.0; N_AXES]);
+}
+
+/// A solver that converges normally but reports every converged solve as out of time: its
+/// result is a finished iterate the controller may only apply with `fallback.apply_iterate`.
+struct LateSolver {
+    inner: AlmSolver,
+}
+
+impl QpSolver for LateSolver {
+    fn name(&self) -> &'static str {
+        "late"
+    }
+    fn solve(
+        &mut self,
+        qp: &StageQp,
+        sol: &mut QpSolution,
+        clock: &dyn Clock,
+        budget: Option<Duration>,
+    ) -> SolveReport {
+        let mut rep = self.inner.solve(qp, sol, clock, budget);
+        if rep.status == SolveStatus::Converged {
+            rep.status = SolveStatus::OutOfTime;
+        }
+        rep
+    }
+}
+
+/// Set-points and sources of 150 cycles on the lateral reference, closed with an ideal plant.
+fn lateral_run(
+    solver: Box<dyn QpSolver + Send>,
+    apply_iterate: bool,
+) -> Vec<(AxisSetpoint, PlanSource)> {
+    let n = 30;
+    let mut config = common::config_with_horizon(n);
+    config.fallback.apply_iterate = apply_iterate;
+    let neutral = common::neutral_axes(&config);
+    let safety = SafetyFilter::new(&config.limits);
+    let mut mpmca = Mpmca::new(config, StandInModel::new(neutral), solver, neutral).unwrap();
+    let clock = ManualClock::new(Duration::ZERO);
+    let (mut q, mut v) = (neutral, AxisVector::zeros());
+    let mut pred = vec![OutputVector::zeros(); n];
+    let mut out_all = Vec::new();
+    for cycle in 0..150 {
+        let t = cycle as f64 * 0.012;
+        for (k, p) in pred.iter_mut().enumerate() {
+            *p = lateral_reference(t + k as f64 * 0.012);
+        }
+        let input = CycleInput {
+            position: q,
+            velocity: v,
+            reference: pred[0],
+            reference_prediction: &pred,
+        };
+        // The budget only selects the budgeted code path: the manual clock never advances.
+        let out = mpmca
+            .step(&input, &clock, Some(Duration::from_millis(10)))
+            .unwrap();
+        let sp = out.setpoint;
+        q = AxisVector::from(sp.position);
+        v = AxisVector::from(sp.velocity);
+        assert!(
+            safety.violation(&q, &v) <= 1e-9,
+            "cycle {cycle}: limits violated"
+        );
+        if out.source == PlanSource::Iterate {
+            assert_eq!(out.failed_cycles, 0);
+        }
+        out_all.push((sp, out.source));
+    }
+    out_all
+}
+
+#[test]
+fn an_applied_iterate_is_followed_like_a_solved_plan() {
+    let n = 30;
+    let alm = || AlmSolver::new(AlmSettings::default(), n);
+    let honest = lateral_run(Box::new(alm()), true);
+    assert!(honest.iter().all(|(_, s)| *s == PlanSource::Solved));
+    // The same converged solutions, reported out of time: applied as iterates, the set-points
+    // are bit for bit those of the converged run (the iterate is continued as warm start and
+    // linearisation trajectory exactly as the converged plan would be).
+    let late = lateral_run(Box::new(LateSolver { inner: alm() }), true);
+    assert!(late.iter().all(|(_, s)| *s == PlanSource::Iterate));
+    for (k, ((a, _), (b, _))) in honest.iter().zip(&late).enumerate() {
+        assert_eq!(a, b, "cycle {k}");
+    }
+    assert!(
+        late.iter()
+            .any(|(sp, _)| sp.velocity.iter().any(|v| v.abs() > 0.01)),
+        "the test needs motion"
+    );
+    // Without the option the same reports fall back: shifted plan, then braking.
+    let strict = lateral_run(Box::new(LateSolver { inner: alm() }), false);
+    let before = controller::MpcConfig::default()
+        .fallback
+        .cycles_before_braking;
+    assert!(strict[..before]
+        .iter()
+        .all(|(_, s)| *s == PlanSource::ShiftedPlan));
+    assert!(strict[before..]
+        .iter()
+        .all(|(_, s)| *s == PlanSource::Braking));
 }

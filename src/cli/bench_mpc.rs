@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 use controller::config::TerminalConstraint;
 use controller::dims::{AxisVector, OutputVector, N_AXES};
 use controller::qp::QpSolution;
-use controller::riccati::{HessianShift, Riccati};
+use controller::riccati::{factor_flops_per_stage, HessianShift, Riccati};
 use controller::{
     AdmmSettings, AdmmSolver, AlmSettings, AlmSolver, ClarabelSolver, Clock, CycleInput, MpcConfig,
     Mpmca, QpSolver, StandInModel,
@@ -78,6 +78,10 @@ pub struct Args {
     /// controller brakes (default: the controller's).
     #[arg(long)]
     pub cycles_before_braking: Option<usize>,
+    /// On a time-budget overrun apply the unfinished iterate (safety-filtered) instead of the
+    /// shifted plan (`[controller.mpmca.fallback] apply_iterate`).
+    #[arg(long)]
+    pub apply_iterate: bool,
     /// Also write one CSV row per cycle (time, iterations, factorisations, status, source,
     /// primal residual).
     #[arg(long)]
@@ -190,6 +194,11 @@ fn percentiles(v: &mut [f64]) -> Percentiles {
 #[derive(Serialize)]
 struct Summary {
     riccati_factorisation: Percentiles,
+    /// Floating-point operations of one factorisation (counted from its loops, see
+    /// `riccati::factor_flops_per_stage`) over its median time: the distance to the machine's
+    /// limit.
+    riccati_factorisation_mflop: f64,
+    riccati_factorisation_gflops_at_p50: f64,
     horizon_steps: usize,
     reference: String,
     cycles: usize,
@@ -202,6 +211,12 @@ struct Summary {
     factorisations_p50: usize,
     factorisations_p99: usize,
     factorisations_max: usize,
+    factorisations_mean: f64,
+    /// Low-rank correction columns (homogeneous Riccati solves) per cycle.
+    correction_columns_p50: usize,
+    correction_columns_p99: usize,
+    correction_columns_max: usize,
+    correction_columns_mean: f64,
     statuses: BTreeMap<String, usize>,
     sources: BTreeMap<String, usize>,
     filtered_setpoints: usize,
@@ -238,6 +253,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(c) = args.cycles_before_braking {
         config.fallback.cycles_before_braking = c;
     }
+    config.fallback.apply_iterate |= args.apply_iterate;
     config.validate()?;
     let neutral = AxisVector::from_column_slice(&config.neutral[..N_AXES]);
     match args.model.as_str() {
@@ -291,7 +307,7 @@ fn run_with<M: controller::OutputModel>(
             let mut w = std::io::BufWriter::new(file);
             writeln!(
                 w,
-                "cycle,cycle_time_ms,solve_time_ms,iterations,factorisations,status,source,primal_residual"
+                "cycle,cycle_time_ms,solve_time_ms,iterations,factorisations,status,source,primal_residual,correction_columns"
             )?;
             Some(w)
         }
@@ -306,6 +322,7 @@ fn run_with<M: controller::OutputModel>(
     let mut solve_times = Vec::with_capacity(args.cycles);
     let mut iterations = Vec::with_capacity(args.cycles);
     let mut factorisations = Vec::with_capacity(args.cycles);
+    let mut columns = Vec::with_capacity(args.cycles);
     let mut statuses = BTreeMap::new();
     let mut sources = BTreeMap::new();
     let mut filtered = 0;
@@ -331,6 +348,7 @@ fn run_with<M: controller::OutputModel>(
         solve_times.push(out.report.solve_time.as_secs_f64());
         iterations.push(out.report.iterations);
         factorisations.push(out.report.factorisations);
+        columns.push(out.report.correction_columns);
         *statuses
             .entry(format!("{:?}", out.report.status))
             .or_insert(0) += 1;
@@ -339,14 +357,15 @@ fn run_with<M: controller::OutputModel>(
         if let Some(w) = &mut series {
             writeln!(
                 w,
-                "{cycle},{:.4},{:.4},{},{},{:?},{:?},{:e}",
+                "{cycle},{:.4},{:.4},{},{},{:?},{:?},{:e},{}",
                 out.cycle_time.as_secs_f64() * 1e3,
                 out.report.solve_time.as_secs_f64() * 1e3,
                 out.report.iterations,
                 out.report.factorisations,
                 out.report.status,
                 out.source,
-                out.report.primal_residual
+                out.report.primal_residual,
+                out.report.correction_columns
             )?;
         }
         for (j, e) in err2.iter_mut().enumerate() {
@@ -402,12 +421,18 @@ fn run_with<M: controller::OutputModel>(
     }
     iterations.sort_unstable();
     factorisations.sort_unstable();
+    columns.sort_unstable();
+    let mean = |v: &[usize]| v.iter().sum::<usize>() as f64 / v.len() as f64;
+    let factorisation = percentiles(&mut factor_times);
+    let factor_flops = (factor_flops_per_stage() * n) as f64;
     let tracking_rms_om = err2.map(|e| (e / args.cycles as f64).sqrt());
     let clarabel_qps = clarabel_times.len();
     let clarabel_time = (clarabel_qps > 0).then(|| percentiles(&mut clarabel_times));
     clarabel_iterations.sort_unstable();
     let summary = Summary {
-        riccati_factorisation: percentiles(&mut factor_times),
+        riccati_factorisation_mflop: factor_flops * 1e-6,
+        riccati_factorisation_gflops_at_p50: factor_flops / (factorisation.p50_ms * 1e6),
+        riccati_factorisation: factorisation,
         horizon_steps: n,
         reference: args.reference.clone(),
         cycles: args.cycles,
@@ -420,6 +445,11 @@ fn run_with<M: controller::OutputModel>(
         factorisations_p50: factorisations[factorisations.len() / 2],
         factorisations_p99: factorisations[(factorisations.len() - 1) * 99 / 100],
         factorisations_max: *factorisations.last().unwrap_or(&0),
+        factorisations_mean: mean(&factorisations),
+        correction_columns_p50: columns[columns.len() / 2],
+        correction_columns_p99: columns[(columns.len() - 1) * 99 / 100],
+        correction_columns_max: *columns.last().unwrap_or(&0),
+        correction_columns_mean: mean(&columns),
         statuses,
         sources,
         filtered_setpoints: filtered,
@@ -459,8 +489,19 @@ fn run_with<M: controller::OutputModel>(
             summary.factorisations_max
         );
         println!(
-            "  one Riccati factorisation (N = {n}) {}",
-            p(&summary.riccati_factorisation)
+            "  work per cycle: factorisations mean {:.2}, correction columns mean {:.1}  p50 {}  \
+             p99 {}  max {}",
+            summary.factorisations_mean,
+            summary.correction_columns_mean,
+            summary.correction_columns_p50,
+            summary.correction_columns_p99,
+            summary.correction_columns_max
+        );
+        println!(
+            "  one Riccati factorisation (N = {n}) {}  ({:.2} MFLOP: {:.2} GFLOP/s at p50)",
+            p(&summary.riccati_factorisation),
+            summary.riccati_factorisation_mflop,
+            summary.riccati_factorisation_gflops_at_p50
         );
         println!("  statuses    {:?}", summary.statuses);
         println!("  sources     {:?}", summary.sources);

@@ -154,6 +154,7 @@ impl MotionClient for CueingClient {
                             .copy_from_slice(out.output_expected_om[0].as_slice());
                         record.solver_status = match out.source {
                             PlanSource::Solved => status_name(out.report.status),
+                            PlanSource::Iterate => "iterate",
                             PlanSource::ShiftedPlan => "shifted_plan",
                             PlanSource::Braking => "braking",
                         };

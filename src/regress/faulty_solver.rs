@@ -73,6 +73,7 @@ impl QpSolver for FaultySolver {
                 status: fault.status,
                 iterations: 0,
                 factorisations: 0,
+                correction_columns: 0,
                 solve_time: Duration::ZERO,
                 primal_residual: f64::NAN,
                 dual_residual: f64::NAN,
