@@ -407,8 +407,13 @@ impl Riccati {
                 }
                 kt[i] = row;
             }
-            // Σ v·0 is 0 iff every entry is finite.
-            if kt.iter().flatten().fold(0.0, |a, v| a + v * 0.0) != 0.0 {
+            // v·0 is 0 iff v is finite; summed per column index (independent lanes, so the
+            // check vectorises instead of one serial chain of NU·NX adds).
+            let mut zero = [0.0; NX];
+            for row in &kt {
+                axpy(&mut zero, 0.0, row);
+            }
+            if zero.iter().any(|&z| z != 0.0) {
                 return Err(FactorError { stage: k });
             }
             let mut p_c = [0.0; NX];
@@ -556,5 +561,24 @@ mod tests {
         // 324): F 5808 + 352, G 8·22·15 = 2640, H_xx 3888 + 448, H_ux 22·128 = 2816, H_uu
         // 1024 + 56 + 8, Cholesky 196, M and K 2·1408 + 176, P c 264, P 5184 + 22.
         assert_eq!(factor_flops_per_stage(), 25_698);
+    }
+
+    #[test]
+    fn a_non_finite_gain_is_a_factorisation_error_of_its_stage() {
+        // H_uu = R = I is positive definite at every stage; only the cross term of stage 1 is
+        // not finite, so only the gain check can catch it, and at stage 1 (stage 2, factorised
+        // first, is clean).
+        let mut qp = StageQp::zeros(3);
+        for c in qp.cost.iter_mut() {
+            c.r = InputMatrix::identity();
+        }
+        let shift = HessianShift::zeros(3);
+        let mut riccati = Riccati::new(3);
+        assert_eq!(riccati.factor(&qp, &shift), Ok(()));
+        for bad in [f64::NAN, f64::INFINITY] {
+            let mut q = qp.clone();
+            q.cost[1].s[(2, 5)] = bad;
+            assert_eq!(riccati.factor(&q, &shift), Err(FactorError { stage: 1 }));
+        }
     }
 }
