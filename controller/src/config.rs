@@ -236,6 +236,13 @@ pub struct FallbackSettings {
     /// keeps the applied step inside the limits and stoppable. A cycle that applies an iterate
     /// does not count as failed. Default false (the paper's fallback chain).
     pub apply_iterate: bool,
+    /// Jerk-limited braking (s): > 0 makes the braking plan move each axis's acceleration from
+    /// the one applied last towards the braking curve at a jerk of at most a_max/`braking_ramp`
+    /// (so a full braking deceleration is reached in this time), and ease it back to zero as
+    /// the axis comes to rest, instead of switching to the braking acceleration (0.9·a_max on
+    /// every moving axis) in one cycle. The position limits still get the deceleration they
+    /// need at once. 0 (default): the unramped braking plan.
+    pub braking_ramp: f64,
 }
 
 impl Default for FallbackSettings {
@@ -243,6 +250,7 @@ impl Default for FallbackSettings {
         Self {
             cycles_before_braking: 5,
             apply_iterate: false,
+            braking_ramp: 0.0,
         }
     }
 }
@@ -359,6 +367,13 @@ impl MpcConfig {
                     ),
                 ));
             }
+        }
+        let r = self.fallback.braking_ramp;
+        if !(r.is_finite() && r >= 0.0) {
+            return Err(err(
+                "fallback.braking_ramp",
+                format!("must be finite and ≥ 0 s (got {r})"),
+            ));
         }
         let b = &self.braking;
         if !(b.acceleration_fraction > 0.0 && b.acceleration_fraction <= 1.0) {

@@ -106,6 +106,8 @@ pub struct Mpmca<M: OutputModel> {
     reference: Vec<OutputVector>,
     om_state: OmVector,
     failed_cycles: usize,
+    /// The acceleration applied last (the start of a jerk-limited braking plan).
+    last_acceleration: AxisVector,
     /// Wall time kept free after the solve for the rest of a budgeted step: the expected
     /// outputs (every cycle) plus a braking rollout (the solve may fail).
     post_solve_time: RecentWallTime,
@@ -179,6 +181,7 @@ impl<M: OutputModel> Mpmca<M> {
             reference: vec![OutputVector::zeros(); n],
             om_state,
             failed_cycles: 0,
+            last_acceleration: AxisVector::zeros(),
             post_solve_time: RecentWallTime::new(INITIAL_POST_SOLVE_TIME),
             braking_rollout_time: RecentWallTime::new(INITIAL_BRAKING_ROLLOUT_TIME),
             output: CycleOutput {
@@ -295,7 +298,17 @@ impl<M: OutputModel> Mpmca<M> {
             let v = x.fixed_rows::<N_AXES>(IV).into_owned();
             let dt = self.builder.grid.dt[k];
             if kind == Rollout::Braking {
-                self.work.u[k] = self.safety.braking_acceleration(&q, &v, dt);
+                let ramp = self.config.fallback.braking_ramp;
+                self.work.u[k] = if ramp > 0.0 {
+                    let prev = if k == 0 {
+                        self.last_acceleration
+                    } else {
+                        self.work.u[k - 1]
+                    };
+                    self.safety.braking_ramped(&q, &v, &prev, dt, ramp)
+                } else {
+                    self.safety.braking_acceleration(&q, &v, dt)
+                };
             }
             let u = self.work.u[k];
             let y = match kind {
@@ -464,6 +477,7 @@ impl<M: OutputModel> Mpmca<M> {
         // First step through the safety filter.
         let (setpoint, filtered) = self.safety.filter(&q0, &v0, &self.plan.u[0], dt0);
         let applied = AxisVector::from(setpoint.acceleration);
+        self.last_acceleration = applied;
         self.plan.u[0] = applied;
         // OM estimate with the applied step and the exact output.
         let jac0 = self.model.output_jacobians(&q0, &v0, &applied);

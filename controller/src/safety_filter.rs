@@ -61,23 +61,77 @@ impl SafetyFilter {
     fn braking_at(&self, q: &AxisVector, v: &AxisVector, dt: f64, fraction: f64) -> AxisVector {
         AxisVector::from_fn(|i, _| {
             let amax = self.acceleration_max[i];
-            let distance = if v[i] > 0.0 {
-                self.position_max[i] - q[i]
-            } else {
-                q[i] - self.position_min[i]
-            };
-            // The discrete double integrator at constant deceleration travels about half a
-            // step's distance more than the continuous stop.
-            let room = distance - 0.5 * v[i].abs() * dt;
-            let needed = if room.is_finite() && room > 0.0 {
-                v[i] * v[i] / (2.0 * room)
-            } else if room.is_finite() {
-                amax
-            } else {
-                0.0
-            };
+            let needed = self.needed_deceleration(i, q[i], v[i], dt);
             let a = (fraction * amax).max(needed).min(amax).min(v[i].abs() / dt);
             -v[i].signum() * a
+        })
+    }
+
+    /// The deceleration axis `i` at (q, v) needs to stop before the limit it moves to (a_max
+    /// when it cannot; 0 without a position limit).
+    fn needed_deceleration(&self, i: usize, q: f64, v: f64, dt: f64) -> f64 {
+        let distance = if v > 0.0 {
+            self.position_max[i] - q
+        } else {
+            q - self.position_min[i]
+        };
+        // The discrete double integrator at constant deceleration travels about half a
+        // step's distance more than the continuous stop.
+        let room = distance - 0.5 * v.abs() * dt;
+        if room.is_finite() && room > 0.0 {
+            v * v / (2.0 * room)
+        } else if room.is_finite() {
+            self.acceleration_max[i]
+        } else {
+            0.0
+        }
+    }
+
+    /// Jerk-limited braking: each axis's acceleration moves from `a_prev` (the step before)
+    /// by at most a_max·dt/`ramp` per step towards the braking curve −sign(v)·√(2·j·|v|),
+    /// j = a_max/`ramp` (the deceleration from which easing off at j ends exactly at rest),
+    /// capped at the braking fraction of a_max. An axis that needs at least that fraction to
+    /// stop before its position limit gets what it needs at once (as in
+    /// [`Self::braking_acceleration`]); short of that the ramp may plan past the limit, and
+    /// [`Self::filter`] brakes the applied step at the full limit when the next state could
+    /// not stop otherwise. Otherwise the jerk limit holds even where it carries an axis a
+    /// little past rest (the curve then brings it back), and an axis that can reach rest
+    /// within one jerk step is brought there exactly.
+    pub fn braking_ramped(
+        &self,
+        q: &AxisVector,
+        v: &AxisVector,
+        a_prev: &AxisVector,
+        dt: f64,
+        ramp: f64,
+    ) -> AxisVector {
+        AxisVector::from_fn(|i, _| {
+            let amax = self.acceleration_max[i];
+            let jerk = amax / ramp;
+            let change = jerk * dt;
+            let (vi, ap) = (v[i], a_prev[i]);
+            // Rest within one step at no more than one jerk step from a_prev.
+            let to_rest = -vi / dt;
+            if (to_rest - ap).abs() <= change {
+                return to_rest;
+            }
+            let curve = -vi.signum()
+                * (2.0 * jerk * vi.abs())
+                    .sqrt()
+                    .min(self.braking_fraction * amax);
+            let mut a = curve.clamp(ap - change, ap + change).clamp(-amax, amax);
+            // Emergency: the unramped plan would brake harder than its fraction of a_max.
+            let needed = self.needed_deceleration(i, q[i], vi, dt);
+            let emergency = needed >= self.braking_fraction * amax;
+            if emergency {
+                let needed = needed.min(amax);
+                if vi > 0.0 {
+                    a = a.min(-needed).max(to_rest);
+                } else if vi < 0.0 {
+                    a = a.max(needed).min(to_rest);
+                }
+            }
+            a
         })
     }
 

@@ -26,6 +26,14 @@ fn bad_fields_are_named() {
     assert_eq!(e.field, "weights.input[3]");
     assert!(e.to_string().contains("weights.input[3]") && e.to_string().contains("> 0"));
 
+    for bad in [-0.1, f64::NAN, f64::INFINITY] {
+        let mut c = MpcConfig::default();
+        c.fallback.braking_ramp = bad;
+        let e = c.validate().unwrap_err();
+        assert_eq!(e.field, "fallback.braking_ramp");
+        assert!(e.to_string().contains(&format!("got {bad}")), "{e}");
+    }
+
     let mut c = MpcConfig::default();
     c.neutral[2] = -3.0; // outside axis 2's -2.1447 .. -0.8727
     assert_eq!(c.validate().unwrap_err().field, "neutral[2]");

@@ -294,3 +294,83 @@ fn an_applied_iterate_is_followed_like_a_solved_plan() {
         .iter()
         .all(|(_, s)| *s == PlanSource::Braking));
 }
+
+#[test]
+fn a_ramped_braking_plan_limits_the_jerk_and_still_comes_to_rest() {
+    // The failure scenario above with `fallback.braking_ramp` = 0.25 s: from the first
+    // braking cycle on, each axis's set-point acceleration changes by at most a_max·dt/0.25
+    // per cycle (no axis is near a position limit here, so none needs more), and the axes
+    // still come to rest inside their limits.
+    let n = 30;
+    let ramp = 0.25;
+    let dt = 0.012;
+    let mut config = common::config_with_horizon(n);
+    config.fallback.braking_ramp = ramp;
+    let neutral = common::neutral_axes(&config);
+    let good = 60;
+    let solver = FailingSolver {
+        inner: AdmmSolver::new(AdmmSettings::default(), n),
+        good,
+        calls: 0,
+        status: SolveStatus::IterationLimit,
+    };
+    let safety = SafetyFilter::new(&config.limits);
+    let amax = AxisVector::from_column_slice(&config.limits.acceleration_max);
+    let cycles_before_braking = config.fallback.cycles_before_braking;
+    let mut mpmca = Mpmca::new(
+        config,
+        StandInModel::new(neutral),
+        Box::new(solver),
+        neutral,
+    )
+    .unwrap();
+    let clock = ManualClock::new(Duration::ZERO);
+    let (mut q, mut v) = (neutral, AxisVector::zeros());
+    let mut a_prev = AxisVector::zeros();
+    let mut pred = vec![OutputVector::zeros(); n];
+    let (mut worst_ratio, mut braking_cycles, mut speed_at_braking) = (0.0_f64, 0, 0.0);
+    for cycle in 0..good + 250 {
+        let t = cycle as f64 * dt;
+        for (k, p) in pred.iter_mut().enumerate() {
+            *p = lateral_reference(t + k as f64 * dt);
+        }
+        let input = CycleInput {
+            position: q,
+            velocity: v,
+            reference: pred[0],
+            reference_prediction: &pred,
+        };
+        let out = mpmca.step(&input, &clock, None).unwrap();
+        let sp = out.setpoint;
+        let a = AxisVector::from(sp.acceleration);
+        if out.source == PlanSource::Braking {
+            if braking_cycles == 0 {
+                speed_at_braking = v.amax();
+            }
+            braking_cycles += 1;
+            for i in 0..N_AXES {
+                let r = (a[i] - a_prev[i]).abs() / (amax[i] * dt / ramp);
+                worst_ratio = worst_ratio.max(r);
+            }
+        }
+        a_prev = a;
+        q = AxisVector::from(sp.position);
+        v = AxisVector::from(sp.velocity);
+        assert!(
+            safety.violation(&q, &v) <= 1e-9,
+            "cycle {cycle}: limits violated"
+        );
+    }
+    assert_eq!(braking_cycles, 250 - cycles_before_braking);
+    assert!(
+        speed_at_braking > 0.01,
+        "the test needs motion ({speed_at_braking})"
+    );
+    // At most one jerk step per cycle (the rounding of a − a_prev aside).
+    assert!(worst_ratio <= 1.0 + 1e-9, "jerk {worst_ratio} × the limit");
+    assert!(v.amax() < 1e-12, "not at rest after braking: {v:?}");
+    assert!(
+        a_prev.amax() < 1e-9,
+        "still accelerating at rest: {a_prev:?}"
+    );
+}

@@ -82,6 +82,10 @@ pub struct Args {
     /// shifted plan (`[controller.mpmca.fallback] apply_iterate`).
     #[arg(long)]
     pub apply_iterate: bool,
+    /// Jerk-limited braking plan reaching full braking in this time (s; 0: unramped;
+    /// `[controller.mpmca.fallback] braking_ramp`).
+    #[arg(long)]
+    pub braking_ramp: Option<f64>,
     /// Also write one CSV row per cycle (time, iterations, factorisations, status, source,
     /// primal residual).
     #[arg(long)]
@@ -220,6 +224,10 @@ struct Summary {
     statuses: BTreeMap<String, usize>,
     sources: BTreeMap<String, usize>,
     filtered_setpoints: usize,
+    /// Largest set-point jerk |a_k − a_{k−1}|/dt over the axes (m/s³, rad/s³; rail and
+    /// cabin included), over all cycles and over the cycles that applied a braking plan.
+    setpoint_jerk_max: f64,
+    setpoint_jerk_max_braking: f64,
     tracking_rms_om: [f64; 6],
     clarabel_qps: usize,
     clarabel_statuses: BTreeMap<String, usize>,
@@ -254,6 +262,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         config.fallback.cycles_before_braking = c;
     }
     config.fallback.apply_iterate |= args.apply_iterate;
+    if let Some(r) = args.braking_ramp {
+        config.fallback.braking_ramp = r;
+    }
     config.validate()?;
     let neutral = AxisVector::from_column_slice(&config.neutral[..N_AXES]);
     match args.model.as_str() {
@@ -326,6 +337,8 @@ fn run_with<M: controller::OutputModel>(
     let mut statuses = BTreeMap::new();
     let mut sources = BTreeMap::new();
     let mut filtered = 0;
+    let (mut jerk_max, mut jerk_max_braking) = (0.0_f64, 0.0_f64);
+    let mut a_prev = AxisVector::zeros();
     let mut err2 = [0.0; 6];
     let mut clarabel_times = Vec::new();
     let mut clarabel_iterations = Vec::new();
@@ -354,6 +367,13 @@ fn run_with<M: controller::OutputModel>(
             .or_insert(0) += 1;
         *sources.entry(format!("{:?}", out.source)).or_insert(0) += 1;
         filtered += usize::from(out.filtered_axes > 0);
+        let a = AxisVector::from(out.setpoint.acceleration);
+        let jerk = (a - a_prev).amax() / dt;
+        a_prev = a;
+        jerk_max = jerk_max.max(jerk);
+        if out.source == controller::PlanSource::Braking {
+            jerk_max_braking = jerk_max_braking.max(jerk);
+        }
         if let Some(w) = &mut series {
             writeln!(
                 w,
@@ -453,6 +473,8 @@ fn run_with<M: controller::OutputModel>(
         statuses,
         sources,
         filtered_setpoints: filtered,
+        setpoint_jerk_max: jerk_max,
+        setpoint_jerk_max_braking: jerk_max_braking,
         tracking_rms_om,
         clarabel_qps,
         clarabel_statuses,
@@ -506,6 +528,10 @@ fn run_with<M: controller::OutputModel>(
         println!("  statuses    {:?}", summary.statuses);
         println!("  sources     {:?}", summary.sources);
         println!("  filtered set-points {}", summary.filtered_setpoints);
+        println!(
+            "  set-point jerk max {:.1} (braking cycles {:.1}) per s³",
+            summary.setpoint_jerk_max, summary.setpoint_jerk_max_braking
+        );
         println!(
             "  tracking rms (y_o - ŷ) {:?}",
             summary.tracking_rms_om.map(|e| (e * 1e4).round() / 1e4)
