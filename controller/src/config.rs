@@ -251,12 +251,29 @@ pub struct FallbackSettings {
     /// Consecutive failed cycles during which the shifted previous plan is followed; after that
     /// the controller brakes every axis to rest. Default 5 (60 ms at 12 ms).
     pub cycles_before_braking: usize,
+    /// Real-time-iteration semantics on a time-budget overrun: when the solve ran out of time
+    /// after at least one Newton step of this cycle and left a finite iterate, apply that
+    /// unfinished iterate's first step (through the safety filter, like every set-point)
+    /// instead of the shifted previous plan, and follow it as the plan. Its dynamics hold
+    /// exactly; its bounds hold up to the solver's current residual, and the safety filter
+    /// keeps the applied step inside the limits and stoppable. A cycle that applies an iterate
+    /// does not count as failed. Default false (the paper's fallback chain).
+    pub apply_iterate: bool,
+    /// Jerk-limited braking (s): > 0 makes the braking plan move each axis's acceleration from
+    /// the one applied last towards the braking curve at a jerk of at most a_max/`braking_ramp`
+    /// (so a full braking deceleration is reached in this time), and ease it back to zero as
+    /// the axis comes to rest, instead of switching to the braking acceleration (0.9·a_max on
+    /// every moving axis) in one cycle. The position limits still get the deceleration they
+    /// need at once. 0 (default): the unramped braking plan.
+    pub braking_ramp: f64,
 }
 
 impl Default for FallbackSettings {
     fn default() -> Self {
         Self {
             cycles_before_braking: 5,
+            apply_iterate: false,
+            braking_ramp: 0.0,
         }
     }
 }
@@ -373,6 +390,13 @@ impl MpcConfig {
                     ),
                 ));
             }
+        }
+        let r = self.fallback.braking_ramp;
+        if !(r.is_finite() && r >= 0.0) {
+            return Err(err(
+                "fallback.braking_ramp",
+                format!("must be finite and ≥ 0 s (got {r})"),
+            ));
         }
         let b = &self.braking;
         if !(b.acceleration_fraction > 0.0 && b.acceleration_fraction <= 1.0) {

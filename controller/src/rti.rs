@@ -37,6 +37,9 @@ pub struct CycleInput<'a> {
 pub enum PlanSource {
     /// This cycle's converged QP solution.
     Solved,
+    /// This cycle's unfinished QP iterate (the solve ran out of time after at least one Newton
+    /// step; only with `fallback.apply_iterate`).
+    Iterate,
     /// The shifted previous plan (the solve failed).
     ShiftedPlan,
     /// The braking plan (too many failed cycles, or an unstoppable measured state).
@@ -103,6 +106,8 @@ pub struct Mpmca<M: OutputModel> {
     reference: Vec<OutputVector>,
     om_state: OmVector,
     failed_cycles: usize,
+    /// The acceleration applied last (the start of a jerk-limited braking plan).
+    last_acceleration: AxisVector,
     /// Wall time kept free after the solve for the rest of a budgeted step: the expected
     /// outputs (every cycle) plus a braking rollout (the solve may fail).
     post_solve_time: RecentWallTime,
@@ -150,6 +155,7 @@ impl<M: OutputModel> Mpmca<M> {
             status: SolveStatus::Converged,
             iterations: 0,
             factorisations: 0,
+            correction_columns: 0,
             solve_time: Duration::ZERO,
             primal_residual: 0.0,
             dual_residual: 0.0,
@@ -175,6 +181,7 @@ impl<M: OutputModel> Mpmca<M> {
             reference: vec![OutputVector::zeros(); n],
             om_state,
             failed_cycles: 0,
+            last_acceleration: AxisVector::zeros(),
             post_solve_time: RecentWallTime::new(INITIAL_POST_SOLVE_TIME),
             braking_rollout_time: RecentWallTime::new(INITIAL_BRAKING_ROLLOUT_TIME),
             output: CycleOutput {
@@ -291,7 +298,17 @@ impl<M: OutputModel> Mpmca<M> {
             let v = x.fixed_rows::<N_AXES>(IV).into_owned();
             let dt = self.builder.grid.dt[k];
             if kind == Rollout::Braking {
-                self.work.u[k] = self.safety.braking_acceleration(&q, &v, dt);
+                let ramp = self.config.fallback.braking_ramp;
+                self.work.u[k] = if ramp > 0.0 {
+                    let prev = if k == 0 {
+                        self.last_acceleration
+                    } else {
+                        self.work.u[k - 1]
+                    };
+                    self.safety.braking_ramped(&q, &v, &prev, dt, ramp)
+                } else {
+                    self.safety.braking_acceleration(&q, &v, dt)
+                };
             }
             let u = self.work.u[k];
             let y = match kind {
@@ -416,10 +433,20 @@ impl<M: OutputModel> Mpmca<M> {
         let solved_at = clock.now();
         let mut braking_time = None;
         let converged = report.status == SolveStatus::Converged && self.work.is_finite();
+        // `iterate_valid`: finite primal and duals, and the status was out of time or of
+        // iterations; only a budget overrun after a step of this cycle is applied.
+        let apply_iterate = self.config.fallback.apply_iterate
+            && report.status == SolveStatus::OutOfTime
+            && report.iterations > 0
+            && self.iterate_valid;
         let source = if converged {
             self.failed_cycles = 0;
             std::mem::swap(&mut self.plan, &mut self.work);
             PlanSource::Solved
+        } else if apply_iterate {
+            self.failed_cycles = 0;
+            std::mem::swap(&mut self.plan, &mut self.work);
+            PlanSource::Iterate
         } else {
             self.failed_cycles += 1;
             if self.failed_cycles <= self.config.fallback.cycles_before_braking && stoppable {
@@ -434,7 +461,7 @@ impl<M: OutputModel> Mpmca<M> {
                 PlanSource::Braking
             }
         };
-        if source != PlanSource::Solved {
+        if !matches!(source, PlanSource::Solved | PlanSource::Iterate) {
             // The plan's multipliers belong to no solve now (an unfinished iterate keeps its
             // own in `iterate`).
             for d in self.plan.dual_u.iter_mut() {
@@ -450,6 +477,7 @@ impl<M: OutputModel> Mpmca<M> {
         // First step through the safety filter.
         let (setpoint, filtered) = self.safety.filter(&q0, &v0, &self.plan.u[0], dt0);
         let applied = AxisVector::from(setpoint.acceleration);
+        self.last_acceleration = applied;
         self.plan.u[0] = applied;
         // OM estimate with the applied step and the exact output.
         let jac0 = self.model.output_jacobians(&q0, &v0, &applied);
@@ -461,7 +489,7 @@ impl<M: OutputModel> Mpmca<M> {
             let (x, u) = (&self.plan.x[k], &self.plan.u[k]);
             let y = if k == 0 {
                 jac0.y
-            } else if source == PlanSource::Solved {
+            } else if matches!(source, PlanSource::Solved | PlanSource::Iterate) {
                 self.lin[k].eval(x, u)
             } else {
                 self.plan_y[k]
