@@ -11,6 +11,7 @@
 use controller::MpcConfig;
 use plant::PlantConfig;
 
+use super::scenario_error::KeyConflict;
 use super::{Scenario, ScenarioError};
 
 /// Tolerance on cycle times stated in different units of the same fact, s.
@@ -68,7 +69,7 @@ impl Scenario {
                 other => other.to_string(),
             }
         };
-        ScenarioError::Inconsistent {
+        ScenarioError::Inconsistent(Box::new(KeyConflict {
             file_a: file(a.0),
             key_a: a.0.to_string(),
             value_a: a.1,
@@ -76,6 +77,6 @@ impl Scenario {
             key_b: b.0.to_string(),
             value_b: b.1,
             rule: rule.to_string(),
-        }
+        }))
     }
 }

@@ -13,7 +13,7 @@ mod scenario_sections;
 
 pub use deep_merge::deep_merge;
 pub use scenario::{Scenario, DEFAULT_SCENARIO_FILE, DEFAULT_SCENARIO_TOML};
-pub use scenario_error::ScenarioError;
+pub use scenario_error::{KeyConflict, ScenarioError};
 pub use scenario_registry::{
     by_name, from_file, from_overlay_str, registered_names, registry, resolve, ScenarioEntry,
 };

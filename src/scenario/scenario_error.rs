@@ -22,25 +22,8 @@ pub enum ScenarioError {
         message: String,
     },
     /// Two keys that state the same fact disagree; both are named with the file that set them.
-    #[error(
-        "{file_a}: `{key_a}` = {value_a} and {file_b}: `{key_b}` = {value_b} must agree: {rule}"
-    )]
-    Inconsistent {
-        /// File that set the first key.
-        file_a: String,
-        /// Dotted path of the first key.
-        key_a: String,
-        /// Its value, as text.
-        value_a: String,
-        /// File that set the second key.
-        file_b: String,
-        /// Dotted path of the second key.
-        key_b: String,
-        /// Its value, as text.
-        value_b: String,
-        /// The rule that ties them.
-        rule: String,
-    },
+    #[error("{0}")]
+    Inconsistent(Box<KeyConflict>),
     /// The file could not be read.
     #[error("cannot read scenario file {file}: {source}")]
     Read {
@@ -57,4 +40,24 @@ pub enum ScenarioError {
         /// Comma-separated registered names.
         known: String,
     },
+}
+
+/// Two keys that state one fact and disagree ([`ScenarioError::Inconsistent`]).
+#[derive(Debug, thiserror::Error)]
+#[error("{file_a}: `{key_a}` = {value_a} and {file_b}: `{key_b}` = {value_b} must agree: {rule}")]
+pub struct KeyConflict {
+    /// File that set the first key.
+    pub file_a: String,
+    /// Dotted path of the first key.
+    pub key_a: String,
+    /// Its value, as text.
+    pub value_a: String,
+    /// File that set the second key.
+    pub file_b: String,
+    /// Dotted path of the second key.
+    pub key_b: String,
+    /// Its value, as text.
+    pub value_b: String,
+    /// The rule that ties them.
+    pub rule: String,
 }

@@ -250,13 +250,7 @@ fn resolve_takes_names_then_files_and_lists_names_otherwise() {
 
 fn inconsistent(result: Result<Scenario, ScenarioError>) -> (String, String, String, String) {
     match result {
-        Err(ScenarioError::Inconsistent {
-            file_a,
-            key_a,
-            file_b,
-            key_b,
-            ..
-        }) => (file_a, key_a, file_b, key_b),
+        Err(ScenarioError::Inconsistent(c)) => (c.file_a, c.key_a, c.file_b, c.key_b),
         other => panic!("expected an inconsistency error, got {other:?}"),
     }
 }
