@@ -1,7 +1,7 @@
 //! Bode plots: magnitude (dB) and phase (deg) over log frequency, curves and measured points.
 
 use super::font::{ensure_registered, FAMILY};
-use super::style::{colour, padded_range, plot_error, SIZE};
+use super::style::{colour, draw_legend, padded_range, plot_error, SIZE};
 use models::lti::BodePoint;
 use plotters::prelude::*;
 use std::path::Path;
@@ -107,14 +107,7 @@ pub fn bode(
                 .legend(move |(x, y)| Circle::new((x + 12, y), 4, col.filled()));
         }
         if magnitude && !(curves.is_empty() && measured.is_empty()) {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font((FAMILY, 15))
-                .draw()
-                .map_err(e("legend"))?;
+            draw_legend(&mut chart, 15)?;
         }
     }
     root.present()

@@ -1,7 +1,7 @@
 //! Histograms.
 
 use super::font::{ensure_registered, FAMILY};
-use super::style::{colour, padded_range, plot_error, SIZE};
+use super::style::{colour, draw_legend, padded_range, plot_error, SIZE};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -102,14 +102,7 @@ pub fn histogram(
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(3)));
     }
     if !markers.is_empty() {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font((FAMILY, 16))
-            .draw()
-            .map_err(e("legend"))?;
+        draw_legend(&mut chart, 16)?;
     }
     root.present()
         .map_err(|err| anyhow::anyhow!("writing {}: {err:?}", path.display()))

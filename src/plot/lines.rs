@@ -1,7 +1,7 @@
 //! Line plots with several named series.
 
 use super::font::{ensure_registered, FAMILY};
-use super::style::{colour, padded_range, plot_error, SIZE};
+use super::style::{colour, draw_legend, padded_range, plot_error, SIZE};
 use super::Series;
 use plotters::prelude::*;
 use std::path::Path;
@@ -103,14 +103,7 @@ fn draw_lines<DB: DrawingBackend>(
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(2)));
     }
     if !series.is_empty() {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font((FAMILY, 16))
-            .draw()
-            .map_err(e("legend"))?;
+        draw_legend(&mut chart, 16)?;
     }
     Ok(())
 }

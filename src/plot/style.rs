@@ -45,3 +45,24 @@ pub fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 pub fn plot_error<E: std::fmt::Debug>(what: &str) -> impl FnOnce(E) -> anyhow::Error + '_ {
     move |e| anyhow::anyhow!("plot {what}: {e:?}")
 }
+
+/// Draws the legend of `chart`'s labelled series in the upper right corner, on a translucent
+/// white box with a black border, in `font_size` pixels (every plot's one legend style).
+pub fn draw_legend<'a, DB, CT>(
+    chart: &mut plotters::chart::ChartContext<'a, DB, CT>,
+    font_size: u32,
+) -> anyhow::Result<()>
+where
+    DB: plotters::prelude::DrawingBackend + 'a,
+    CT: plotters::coord::CoordTranslate,
+{
+    use plotters::prelude::{Color, SeriesLabelPosition, BLACK, WHITE};
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font((super::font::FAMILY, font_size))
+        .draw()
+        .map_err(plot_error("legend"))
+}
