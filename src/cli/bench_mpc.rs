@@ -6,7 +6,7 @@
 
 use std::collections::BTreeMap;
 use std::io::Write;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use controller::config::TerminalConstraint;
 use controller::dims::{AxisVector, OutputVector, N_AXES};
@@ -93,14 +93,6 @@ pub struct Args {
 }
 
 /// Wall clock for the controller's time budget (the controller never reads a clock itself).
-struct WallClock(Instant);
-
-impl Clock for WallClock {
-    fn now(&self) -> Duration {
-        self.0.elapsed()
-    }
-}
-
 /// Synthetic reference ŷ(t): rest value plus three sines and a doublet per channel.
 fn reference(t: f64, amplitude: f64) -> OutputVector {
     let rest = [0.0, 0.0, 9.81, 0.0, 0.0, 0.0];
@@ -185,13 +177,16 @@ struct Percentiles {
     max_ms: f64,
 }
 
-fn percentiles(v: &mut [f64]) -> Percentiles {
-    v.sort_by(|a, b| a.total_cmp(b));
-    let at = |p: f64| v[((v.len() as f64 - 1.0) * p).round() as usize] * 1e3;
+/// p50, p99 and max in ms of durations `v` in s (`metrics::percentiles`, numpy's interpolated
+/// percentile; NaN when there are none).
+fn percentiles(v: &[f64]) -> Percentiles {
+    let p = cuebench::metrics::percentiles(v);
+    let ms =
+        |f: fn(&cuebench::metrics::Percentiles) -> f64| p.as_ref().map_or(f64::NAN, |p| f(p) * 1e3);
     Percentiles {
-        p50_ms: at(0.5),
-        p99_ms: at(0.99),
-        max_ms: at(1.0),
+        p50_ms: ms(|p| p.p50),
+        p99_ms: ms(|p| p.p99),
+        max_ms: ms(|p| p.max),
     }
 }
 
@@ -325,7 +320,7 @@ fn run_with<M: controller::OutputModel>(
         None => None,
     };
     let mut mpmca = Mpmca::new(config, model, solver, neutral)?;
-    let clock = WallClock(Instant::now());
+    let clock = cuebench::nodes::cueing_client::InstantClock::started_now();
     let budget = Some(Duration::from_secs_f64(args.budget_ms * 1e-3));
     let mut prediction = vec![OutputVector::zeros(); n];
     let (mut q, mut v) = (neutral, AxisVector::zeros());
@@ -421,10 +416,7 @@ fn run_with<M: controller::OutputModel>(
     if let Some(mut w) = series {
         w.flush()?;
     }
-    let solve_median = {
-        let mut s = solve_times.clone();
-        percentiles(&mut s).p50_ms
-    };
+    let solve_median = percentiles(&solve_times).p50_ms;
     // One structured Riccati factorisation of the last QP, repeated (the per-QP fixed cost).
     let mut factor_times = Vec::new();
     {
@@ -443,11 +435,11 @@ fn run_with<M: controller::OutputModel>(
     factorisations.sort_unstable();
     columns.sort_unstable();
     let mean = |v: &[usize]| v.iter().sum::<usize>() as f64 / v.len() as f64;
-    let factorisation = percentiles(&mut factor_times);
+    let factorisation = percentiles(&factor_times);
     let factor_flops = (factor_flops_per_stage() * n) as f64;
     let tracking_rms_om = err2.map(|e| (e / args.cycles as f64).sqrt());
     let clarabel_qps = clarabel_times.len();
-    let clarabel_time = (clarabel_qps > 0).then(|| percentiles(&mut clarabel_times));
+    let clarabel_time = (clarabel_qps > 0).then(|| percentiles(&clarabel_times));
     clarabel_iterations.sort_unstable();
     let summary = Summary {
         riccati_factorisation_mflop: factor_flops * 1e-6,
@@ -457,8 +449,8 @@ fn run_with<M: controller::OutputModel>(
         reference: args.reference.clone(),
         cycles: args.cycles,
         solver: solver_name,
-        cycle_time: percentiles(&mut cycle_times),
-        solve_time: percentiles(&mut solve_times),
+        cycle_time: percentiles(&cycle_times),
+        solve_time: percentiles(&solve_times),
         iterations_p50: iterations[iterations.len() / 2],
         iterations_p99: iterations[(iterations.len() - 1) * 99 / 100],
         iterations_max: *iterations.last().unwrap_or(&0),

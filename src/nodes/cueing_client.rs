@@ -56,8 +56,16 @@ pub struct CueingClient {
     error: Option<String>,
 }
 
-/// The wall clock the controller's time budget and solve-time report use.
-struct InstantClock(Instant);
+/// The wall clock the controller's time budget and solve-time report use (the one the
+/// sessions and `cuebench bench mpc` give the controller), counted from its creation.
+pub struct InstantClock(Instant);
+
+impl InstantClock {
+    /// A clock whose zero is now.
+    pub fn started_now() -> Self {
+        Self(Instant::now())
+    }
+}
 
 impl controller::Clock for InstantClock {
     fn now(&self) -> Duration {
@@ -92,7 +100,7 @@ impl CueingClient {
             start: None,
             setpoint: PlantSetpointTracker::new(cycle_s),
             prediction: vec![OutputVector::zeros(); horizon],
-            clock: InstantClock(Instant::now()),
+            clock: InstantClock::started_now(),
             cycles: 0,
             deadline_misses: 0,
             sink,
