@@ -315,13 +315,8 @@ impl PlantNode {
                     status,
                     stop_code,
                 );
-                r.row(&row).map_err(|cause| {
-                    record_error(
-                        st.record.as_deref().unwrap_or(Path::new("")),
-                        "writing the recording",
-                        cause,
-                    )
-                })?;
+                r.row(&row)
+                    .map_err(|cause| write_error(&st.record, cause))?;
             }
             if control == ServerControl::Finish {
                 break;
@@ -352,23 +347,12 @@ impl PlantNode {
                     PlantStatus::Ended,
                     0.0,
                 );
-                r.row(&row).map_err(|cause| {
-                    record_error(
-                        st.record.as_deref().unwrap_or(Path::new("")),
-                        "writing the recording",
-                        cause,
-                    )
-                })?;
+                r.row(&row)
+                    .map_err(|cause| write_error(&st.record, cause))?;
             }
         }
         if let Some(r) = recorder.as_mut() {
-            r.flush().map_err(|cause| {
-                record_error(
-                    st.record.as_deref().unwrap_or(Path::new("")),
-                    "writing the recording",
-                    cause,
-                )
-            })?;
+            r.flush().map_err(|cause| write_error(&st.record, cause))?;
         }
         if let Some(sensor) = st.sensor {
             if !server.peer_answered() {
@@ -481,6 +465,15 @@ fn fill_row(
         None => row[14..22].fill(f64::NAN),
     }
     row[22] = f64::from(status.code());
+}
+
+/// A failed write of the recording at `record` (the path is always set when a recorder is).
+fn write_error(record: &Option<std::path::PathBuf>, cause: std::io::Error) -> NodeError {
+    record_error(
+        record.as_deref().unwrap_or(Path::new("")),
+        "writing the recording",
+        cause,
+    )
 }
 
 fn record_error(path: &Path, operation: &'static str, cause: std::io::Error) -> NodeError {
