@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Real-time start-up benchmark (issue 21): N consecutive three-process starts in the README's
-# order (plant, MPMCA pinned to core 1, vehicle), each a 3 s session, and how many of them the
+# order (MPMCA pinned to core 1, vehicle, plant: robot-initiated), each a 3 s session, and how many of them the
 # plant aborted (any controlled stop: missing commands at start-up, MissingCommands { count }).
 #
 #   scripts/realtime_starts.sh [N] [CUEBENCH]     (default N = 50, CUEBENCH = target/release/cuebench)
@@ -14,17 +14,18 @@ printf 'duration = 3.0\n' > "$dir/short.toml"
 aborted=0
 for i in $(seq 1 "$n"); do
   port=$((40000 + (i % 500) * 2))
-  "$bin" plant --listen "127.0.0.1:$port" --realtime --scenario "$dir/short.toml" \
-    > "$dir/plant.out" 2> "$dir/plant.err" &
-  plant=$!
-  sleep 0.2
-  taskset -c 1 "$bin" mpmca --cms "127.0.0.1:$port" --reference "127.0.0.1:$((port + 1))" \
+  # Robot-initiated, as the README: the MPMCA binds and waits, the vehicle, then the robot.
+  taskset -c 1 "$bin" mpmca --rsi-listen "127.0.0.1:$port" --reference "127.0.0.1:$((port + 1))" \
     --realtime --scenario "$dir/short.toml" > "$dir/mpmca.out" 2> "$dir/mpmca.err" &
   mpmca=$!
   sleep 0.2
   "$bin" vehicle --mpmca "127.0.0.1:$((port + 1))" --realtime --scenario "$dir/short.toml" \
     > "$dir/vehicle.out" 2> "$dir/vehicle.err" &
   vehicle=$!
+  sleep 0.2
+  "$bin" plant --sensor "127.0.0.1:$port" --realtime --scenario "$dir/short.toml" \
+    > "$dir/plant.out" 2> "$dir/plant.err" &
+  plant=$!
   wait "$plant"
   kill "$mpmca" "$vehicle" 2> /dev/null
   wait "$mpmca" "$vehicle" 2> /dev/null
