@@ -233,7 +233,7 @@ fn a_driver_stop_brakes_the_plant_and_the_record_says_where_it_began() {
     let out = plant.wait_with_output().unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout).to_string();
     assert!(out.status.success(), "{stdout}");
-    assert!(stdout.contains("reason: Requested"), "{stdout}");
+    assert!(stdout.contains("stop requested"), "{stdout}");
     let text = std::fs::read_to_string(&record).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap();

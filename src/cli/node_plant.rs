@@ -123,7 +123,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         report.server.foreign,
         report.decode_errors.total(),
         s.clearance_min_m,
-        s.stop.as_ref().map_or("none".into(), |e| format!("{e:?}"))
+        s.stop.as_ref().map_or("none".into(), |e| e.to_string())
     );
     if args.realtime {
         println!(
