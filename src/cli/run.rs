@@ -137,7 +137,7 @@ fn run_info(scenario: &cuebench::scenario::Scenario, result: &SessionResult) -> 
         prediction: scenario.prediction_label(),
         cycle_dt: scenario.prediction.dt,
         wall_time: result.wall_time_s,
-        hover_score_start: 5.0,
+        hover_score_start: cuebench::metrics::HOVER_SCORE_START_S,
     }
 }
 

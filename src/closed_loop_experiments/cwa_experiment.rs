@@ -32,7 +32,7 @@ impl Default for CwaExperimentSettings {
         Self {
             seeds: (1..=5).collect(),
             duration: 60.0,
-            hover_score_start: 5.0,
+            hover_score_start: crate::metrics::HOVER_SCORE_START_S,
             jobs: std::thread::available_parallelism().map_or(1, |n| n.get()),
         }
     }

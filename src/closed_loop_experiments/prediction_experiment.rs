@@ -19,7 +19,7 @@ use crate::session::session_cycles;
 
 /// Start of the hover-score window of Experiment II's sessions, s (eq. (29); D is not part of
 /// its report).
-pub const PREDICTION_HOVER_SCORE_START_S: f64 = 5.0;
+pub const PREDICTION_HOVER_SCORE_START_S: f64 = crate::metrics::HOVER_SCORE_START_S;
 use crate::vehicle::VehicleSource;
 
 /// A predictor of Experiment II.

@@ -1,5 +1,10 @@
 //! The hover score, eq. (29): the mean norm of the helicopter velocity.
 
+/// Start T₀ of the eq. (29) window, s: the paper leaves out the first 5 s (the start
+/// transient). The one owner of that figure for the run folder, the experiments, the sweeps and
+/// the regressions.
+pub const HOVER_SCORE_START_S: f64 = 5.0;
+
 /// Eq. (29): D = (1 / (T − T₀)) Σ_{j = T₀/t_s}^{T/t_s} t_s ‖[u, v, w](j)‖, with T₀ = `start`
 /// (the paper: 5 s, excluding the start transient) and T = (samples − 1) · t_s the end of the
 /// record (the paper: 60 s, so 1 / (T − T₀) = 1/55).

@@ -8,7 +8,7 @@ mod percentiles;
 mod rms;
 
 pub use cueing_cost::{cueing_cost, wy_diagonal};
-pub use hover_score::hover_score;
+pub use hover_score::{hover_score, HOVER_SCORE_START_S};
 pub use normalized_error::normalized_error;
 pub use percentiles::{percentile_of_sorted, percentiles, Percentiles};
 pub use rms::rms_difference;

@@ -256,6 +256,6 @@ pub fn session_info(scenario: &Scenario, dt: f64) -> crate::run_folder::RunInfo 
         prediction: scenario.prediction_label(),
         cycle_dt: dt,
         wall_time: 0.0,
-        hover_score_start: 5.0,
+        hover_score_start: crate::metrics::HOVER_SCORE_START_S,
     }
 }

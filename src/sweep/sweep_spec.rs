@@ -141,7 +141,7 @@ fn default_report() -> ReportKind {
 }
 
 fn default_hover_score_start() -> f64 {
-    5.0
+    crate::metrics::HOVER_SCORE_START_S
 }
 
 #[derive(Deserialize)]
