@@ -60,14 +60,11 @@ impl Scenario {
     }
 
     fn inconsistent(&self, a: (&str, String), b: (&str, String), rule: &str) -> ScenarioError {
+        // For a product such as `plant.step_s × plant.cycle_steps`, the file of its first
+        // factor.
         let file = |key: &str| {
-            // The file of the first key path that any layer sets (for a product such as
-            // `plant.step_s × plant.cycle_steps`, its first factor).
-            let first = key.split(' ').next().unwrap_or(key);
-            match self.key_error(first, "") {
-                ScenarioError::Key { file, .. } => file,
-                other => other.to_string(),
-            }
+            self.file_of_key(key.split(' ').next().unwrap_or(key))
+                .to_string()
         };
         ScenarioError::Inconsistent(Box::new(KeyConflict {
             file_a: file(a.0),

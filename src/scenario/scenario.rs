@@ -191,15 +191,20 @@ impl Scenario {
         Scenario::from_layers(layers)
     }
 
-    /// An error about the key at dotted `path`, attributed to the layer that set it.
-    pub fn key_error(&self, path: &str, message: impl Into<String>) -> ScenarioError {
-        // `remnant_rms[1]` is set by the layer that sets `remnant_rms`.
+    /// The file of the topmost layer that sets the key at dotted `path` (`remnant_rms[1]` is
+    /// set by the layer that sets `remnant_rms`); the embedded default otherwise.
+    pub(super) fn file_of_key(&self, path: &str) -> &str {
         let keys: Vec<String> = path
             .split('.')
             .map(|k| k.split('[').next().unwrap_or(k).to_string())
             .collect();
+        self.origins.file_of(&keys)
+    }
+
+    /// An error about the key at dotted `path`, attributed to the layer that set it.
+    pub fn key_error(&self, path: &str, message: impl Into<String>) -> ScenarioError {
         ScenarioError::Key {
-            file: self.origins.file_of(&keys).to_string(),
+            file: self.file_of_key(path).to_string(),
             path: path.to_string(),
             message: message.into(),
         }
