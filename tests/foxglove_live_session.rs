@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use std::net::{SocketAddr, TcpStream};
 use std::time::{Duration, Instant};
 
+use cuebench::foxglove::sample::round_significant;
 use cuebench::foxglove::{
     session_label, LiveView, PlantMessages, Producer, RecordMessages, Topic, TOPICS,
 };
@@ -16,10 +17,14 @@ use serde_json::Value;
 use tungstenite::client::IntoClientRequest;
 use tungstenite::Message;
 
+/// The message's number is `x` rounded to the recording's significant digits, to the bit
+/// (null ↔ NaN).
 fn same(json: &Value, x: f64) -> bool {
     match json {
         Value::Null => x.is_nan(),
-        v => v.as_f64().is_some_and(|j| j.to_bits() == x.to_bits()),
+        v => v
+            .as_f64()
+            .is_some_and(|j| j.to_bits() == round_significant(x).to_bits()),
     }
 }
 

@@ -1,12 +1,14 @@
 //! `recording.mcap` read back with the `mcap` crate, channel by channel, against the run's own
 //! `recording.csv` and `summary.json` (issue 19): every topic is a channel with its schema,
-//! every CSV row is one message on each signal topic with the same numbers bit for bit (NaN ↔
-//! null), the frame tree follows the measured rail position, the file is chunked, zstd
-//! compressed and smaller than the CSV. The run also opens its live view (`--live`).
+//! every CSV row is one message on each signal topic with the same numbers, rounded to the
+//! recording's significant digits and then equal bit for bit (NaN ↔ null), the frame tree follows the measured rail position, the file is chunked, zstd
+//! compressed and well under the CSV's size. The run also opens its live view (`--live`).
 
 use std::collections::BTreeMap;
 use std::process::Command;
 
+use cuebench::foxglove::frame_tree::display_round;
+use cuebench::foxglove::sample::round_significant;
 use cuebench::foxglove::TOPICS;
 use serde_json::Value;
 
@@ -55,8 +57,10 @@ fn json_num(v: &Value) -> f64 {
     }
 }
 
+/// The MCAP number `a` is the CSV's `b` rounded to the recording's significant digits, to
+/// the bit (NaN ↔ null).
 fn same(a: f64, b: f64) -> bool {
-    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+    a.to_bits() == round_significant(b).to_bits() || (a.is_nan() && b.is_nan())
 }
 
 #[test]
@@ -88,7 +92,7 @@ fn the_mcap_recording_matches_the_csv_channel_by_channel() {
     assert_eq!(rows, 251);
     assert_eq!(summary["cycles"], rows);
 
-    // Chunked, zstd, indexed; smaller than the CSV.
+    // Chunked, zstd, indexed; well under the CSV.
     let s = mcap::Summary::read(&bytes)
         .unwrap()
         .expect("a summary section");
@@ -97,9 +101,12 @@ fn the_mcap_recording_matches_the_csv_channel_by_channel() {
     let csv_len = std::fs::metadata(folder.join("recording.csv"))
         .unwrap()
         .len();
+    // Seven significant digits (`SIGNIFICANT_DIGITS`) make the messages compress to about
+    // half the CSV even in 3 s (0.52; 0.45 in 60 s, where the attachments and the first
+    // second's scene weigh less); seventeen digits gave 0.8.
     assert!(
-        (bytes.len() as u64) < csv_len,
-        "mcap {} B not under the CSV's {csv_len} B",
+        (bytes.len() as f64) < 0.6 * csv_len as f64,
+        "mcap {} B not well under the CSV's {csv_len} B",
         bytes.len()
     );
 
@@ -230,8 +237,12 @@ fn the_mcap_recording_matches_the_csv_channel_by_channel() {
         assert_eq!(carriage["parent_frame_id"], "world");
         let x = carriage["translation"]["x"].as_f64().unwrap();
         let rail = csv.num(k, "position_measured_rail");
-        // Transforms carry 1e-9 (frame_tree::TRANSFORM_RESOLUTION).
-        assert!((x - rail).abs() <= 0.5e-9 + 1e-15, "row {k}: {x} vs {rail}");
+        // Transforms carry 1e-9 (frame_tree::TRANSFORM_RESOLUTION), then seven digits.
+        assert_eq!(
+            x,
+            round_significant(display_round(rail)),
+            "row {k}: {x} vs {rail}"
+        );
         assert_eq!(carriage["translation"]["z"].as_f64().unwrap(), 0.4);
     }
     // Scene and fixed frames every round(1/0.012) = 83 rows, from row 0: rows 0, 83, 166, 249.

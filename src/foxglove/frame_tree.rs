@@ -18,9 +18,9 @@ pub struct FrameTree {
     imu_offset_h: [f64; 3],
 }
 
-/// Display precision of the published transforms: 1e-9 (nm, and about 2e-9 rad in the
-/// quaternion). Nine digits instead of seventeen keep `/tf` small in the file; the exact
-/// positions are in `/axes`.
+/// Display resolution of the published transforms: 1e-9 (nm, and about 2e-9 rad in the
+/// quaternion), so the round-off of the chain's products (1e-17) prints as 0; the messages'
+/// seven significant digits (`sample::SIGNIFICANT_DIGITS`) apply on top.
 pub const TRANSFORM_RESOLUTION: f64 = 1e-9;
 
 /// `x` rounded to [`TRANSFORM_RESOLUTION`].

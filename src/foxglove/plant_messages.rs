@@ -4,13 +4,13 @@
 //! axis outside its position range or beyond its velocity limit. For `cuebench plant` alone
 //! it can also publish the robot's frames from the measured positions.
 
-use models::cms::{AxisLimits, Cms};
+use models::cms::{AxisLimits, Cms, AXIS_KEYS};
 use plant::{CycleReport, PlantStatus};
 use serde_json::json;
 
 use super::foxglove_schemas::{log_message, LogLevel};
 use super::frame_tree::{display_round, FrameTree};
-use super::record_messages::{axis_vector, AXIS_KEYS};
+use super::record_messages::axis_vector;
 use super::sample::{seconds_to_ns, Sample};
 use super::scene::scene_update;
 use super::topics::topic;

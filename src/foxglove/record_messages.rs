@@ -3,7 +3,7 @@
 //! the robot's frames from the measured axis positions, and log lines for solver-status
 //! changes and new late replies or missed deadlines.
 
-use models::cms::{AxisVector, Cms};
+use models::cms::{AxisVector, Cms, AXIS_KEYS};
 use serde_json::{json, Value};
 
 use super::foxglove_schemas::{log_message, LogLevel};
@@ -13,10 +13,7 @@ use super::scene::scene_update;
 use super::topics::{topic, CUEING_CHANNELS};
 use crate::run_folder::CycleRecord;
 
-/// Axis keys of `cuebench.AxisVector`, in q order.
-pub const AXIS_KEYS: [&str; 8] = ["rail", "a1", "a2", "a3", "a4", "a5", "a6", "cabin"];
-
-/// `cuebench.AxisVector` of `v`.
+/// `cuebench.AxisVector` of `v`, keyed by `models::cms::AXIS_KEYS`.
 pub fn axis_vector(v: &[f64; 8]) -> Value {
     let mut m = serde_json::Map::new();
     for (k, x) in AXIS_KEYS.iter().zip(v) {
