@@ -44,6 +44,12 @@ fn identifies_the_lateral_om_of_the_fixture() {
         String::from_utf8_lossy(&out.stderr)
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // The `--json` envelope (src/json_output.rs), naming the --out folder.
+    assert_eq!(
+        v["format_version"],
+        cuebench::json_output::JSON_FORMAT_VERSION
+    );
+    assert_eq!(v["run_folder"], out_dir.to_str().unwrap());
     // The generator's design: 12 ms, 1745-sample period (detected), one period of lead-in.
     assert!((v["sample_time_s"].as_f64().unwrap() - 0.012).abs() < 1e-12);
     assert_eq!(v["samples_per_period"], 1745);

@@ -28,6 +28,12 @@ fn the_om_at_least_halves_the_lateral_expected_minus_measured_error() {
         String::from_utf8_lossy(&output.stderr)
     );
     let report: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON report");
+    // The `--json` envelope (src/json_output.rs): the run folder made under --out.
+    assert_eq!(
+        report["format_version"],
+        cuebench::json_output::JSON_FORMAT_VERSION
+    );
+    assert!(std::path::Path::new(report["run_folder"].as_str().unwrap()).starts_with(&out));
     let row = &report["rows"][0];
     let with = row["rms_with_om"].as_f64().unwrap();
     let without = row["rms_without_om"].as_f64().unwrap();

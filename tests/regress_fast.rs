@@ -23,13 +23,8 @@ fn fast_subset_matches_the_committed_goldens() {
         scenarios.len() >= 15,
         "the fast subset holds every fault scenario"
     );
-    let results = run_regress(
-        &scenarios,
-        &context("fast_subset"),
-        &options,
-        Arc::new(|_| {}),
-        &|_| {},
-    );
+    let ctx = context("fast_subset");
+    let results = run_regress(&scenarios, &ctx, &options, Arc::new(|_| {}), &|_| {});
     let failed: Vec<&str> = results
         .iter()
         .filter(|r| !r.passed())
@@ -45,6 +40,32 @@ fn fast_subset_matches_the_committed_goldens() {
         assert!(!r.comparisons.is_empty(), "{}: no figures compared", r.name);
         assert!(r.comparisons.iter().all(|c| c.in_golden && c.in_run));
     }
+    // A closed-loop scenario's folder holds the session for Foxglove beside its CSV, one
+    // `/cueing` message per CSV row (header excluded).
+    let mut with_mcap = 0;
+    for r in &results {
+        let dir = ctx.out_dir.join(&r.name);
+        let Ok(csv) = std::fs::read_to_string(dir.join("recording.csv")) else {
+            continue;
+        };
+        let bytes = std::fs::read(dir.join("recording.mcap"))
+            .unwrap_or_else(|e| panic!("{}: recording.mcap beside recording.csv: {e}", r.name));
+        let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
+        let cueing = summary
+            .channels
+            .values()
+            .find(|c| c.topic == "/cueing")
+            .expect("a /cueing channel");
+        let stats = summary.stats.expect("statistics");
+        assert_eq!(
+            stats.channel_message_counts[&cueing.id] as usize,
+            csv.lines().count() - 1,
+            "{}",
+            r.name
+        );
+        with_mcap += 1;
+    }
+    assert!(with_mcap > 0, "no closed-loop scenario in the fast subset");
 }
 
 #[test]

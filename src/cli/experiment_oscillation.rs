@@ -86,7 +86,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     )?;
     let report = run_oscillation_experiment(&settings, &folder)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        println!(
+            "{}",
+            cuebench::json_output::to_text(&report, Some(folder.path()))?
+        );
         return Ok(());
     }
     let duration = report.duration_s;

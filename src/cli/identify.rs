@@ -273,7 +273,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .with_context(|| format!("writing {}", json_path.display()))?;
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        println!(
+            "{}",
+            cuebench::json_output::to_text(&report, args.out.as_deref())?
+        );
     } else {
         print_table(&report);
     }
@@ -443,7 +446,10 @@ fn run_closed_loop(args: &Args) -> anyhow::Result<()> {
         .with_context(|| format!("writing {}", json_path.display()))?;
     report.plots.push(json_path.display().to_string());
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        println!(
+            "{}",
+            cuebench::json_output::to_text(&report, Some(folder.path()))?
+        );
     } else {
         print_table(&report);
     }

@@ -19,7 +19,8 @@ use crate::run_folder::{RecordingWriter, Summary};
 use crate::scenario::Scenario;
 use crate::session::{run_session, SessionParts};
 
-/// Runs `scenario` closed loop; the recording goes into `dir/recording.csv`.
+/// Runs `scenario` closed loop; the recording goes into `dir/recording.csv` and
+/// `dir/recording.mcap`.
 pub fn run_nominal(
     scenario: &Scenario,
     expect: &Expectation,
@@ -49,6 +50,8 @@ pub fn run_nominal(
     writer
         .finish()
         .with_context(|| format!("writing {}", path.display()))?;
+    // The same session for Foxglove, as a `cuebench run` folder has it.
+    crate::foxglove::write_session_mcap(dir, scenario, &result, &scenario.merged_toml())?;
 
     let evidence = PlantEvidence {
         reports: &result.plant_reports,
