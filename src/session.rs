@@ -60,9 +60,8 @@ impl SessionParts {
         self.mpc.cycle_time
     }
 
-    /// Cycles between a command and the state message that carries its measured effect: the
-    /// transport delay rounded to whole cycles, plus the one cycle the IMU sample waits for the
-    /// next state message (see [`align_measurements`]).
+    /// Cycles between a command and the state message that carries its measured effect (see
+    /// [`measurement_lag_cycles`] and [`align_measurements`]).
     pub fn measurement_lag_cycles(&self) -> usize {
         measurement_lag_cycles(self.plant.transport_delay_s, self.cycle_s())
     }
@@ -75,10 +74,33 @@ impl SessionParts {
     }
 }
 
-/// [`SessionParts::measurement_lag_cycles`] for a transport delay `delay_s` and a cycle of
-/// `cycle_s` (s): `round(delay/cycle) + 1`.
+/// Cycles between the row of a command and the row whose state message carries the IMU sample
+/// of its motion, for a transport delay of `delay_s` and a cycle of `cycle_s` (s):
+/// `round(delay/cycle)`, the one owner of this lag.
+///
+/// Why no extra protocol cycle: the command of cycle k is the set-point x_{k+1} that ends the
+/// segment over which the controller's y^e_k holds (its initial state x_k is the previous
+/// set-point, `controller/src/rti.rs`); the plant accepts it at plant time kT and reaches it at
+/// kT + D (`plant/src/delay_line.rs`), so the segment runs over the plant's cycle k + D/T − 1
+/// and the sample that ends it goes out with the state of cycle k + D/T
+/// (`nodes/plant_server.rs` sends each cycle's report with the next state). The wait for the
+/// next state is the cycle by which the set-point leads the segment. With a stiff mount f^m
+/// then equals f^e without delay (`tests/measured_alignment.rs`).
 pub fn measurement_lag_cycles(delay_s: f64, cycle_s: f64) -> usize {
-    (delay_s / cycle_s).round() as usize + 1
+    (delay_s / cycle_s).round() as usize
+}
+
+/// How much later than the end of its segment the sample aligned by [`measurement_lag_cycles`]
+/// was taken, s: `lag·cycle − delay`, in [−cycle/2, cycle/2], 0 for a delay of whole cycles
+/// (the rest a frequency-domain analysis removes, `--measured-delay-s`).
+pub fn measurement_residual_delay_s(delay_s: f64, cycle_s: f64) -> f64 {
+    let rest = measurement_lag_cycles(delay_s, cycle_s) as f64 * cycle_s - delay_s;
+    // Round-off of a whole-cycle delay (4 × 0.012 − 0.048) is no delay.
+    if rest.abs() < 1e-12 {
+        0.0
+    } else {
+        rest
+    }
 }
 
 /// What a session produced.
@@ -108,10 +130,13 @@ pub struct SessionResult {
 /// Progress callback: called with the number of cycles done.
 pub type Progress = Box<dyn Fn(u64) + Send>;
 
-/// The measured signals of cycle k arrive with the state message of cycle k + lag: the command
-/// of cycle k takes effect one transport delay later and its IMU sample is sent with the next
-/// state. Shifts `measured` and `position_measured` back by `lag` cycles (the last `lag` rows
-/// get NaN), so row k compares y^e and y^m of the same motion.
+/// The measured signals of the motion commanded in cycle k arrive with the state message of
+/// cycle k + lag ([`measurement_lag_cycles`]). Shifts `measured` and `position_measured` back
+/// by `lag` cycles (the last `lag` rows get NaN), so row k compares y^e and y^m of the same
+/// motion: the aligned position is the row's set-point reached, the aligned f^m the segment's
+/// specific force. Quantities that vary within the segment (ω, the tilt of gravity) are
+/// sampled at its end, where y^e_k evaluates them at its start, so they lead y^e by up to one
+/// cycle.
 pub fn align_measurements(records: &mut [CycleRecord], lag: usize) {
     let n = records.len();
     for k in 0..n {

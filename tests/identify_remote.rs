@@ -134,8 +134,9 @@ fn lateral_identification_finds_the_mount_mode_in_process_and_remotely_alike() {
     assert_eq!(v["endpoint"]["handshake"], "rsi_listen");
     assert_eq!(v["endpoint"]["clock"], "lockstep");
     assert!(v["endpoint"]["mount"].as_str().unwrap().contains("unknown"));
-    // f^m shifted by 1 protocol cycle + 48 ms / 12 ms of transport delay, as run_session does.
-    assert_eq!(a["alignment"]["lag_cycles"], 5);
+    // f^m shifted by the 48 ms / 12 ms of transport delay, as run_session does
+    // (session::measurement_lag_cycles; tests/measured_alignment.rs checks the timing).
+    assert_eq!(a["alignment"]["lag_cycles"], 4);
     assert_eq!(a["alignment"]["residual_delay_s"], 0.0);
 
     // Lockstep against our plant is the in-process session over two processes: the same

@@ -98,8 +98,8 @@ pub struct Args {
     #[arg(long)]
     lead_in_samples: Option<usize>,
     /// Known delay of f^m behind f^e, s. --from-csv: in the recording, removed before the fit
-    /// (default 0). --cms: the endpoint's delay between a command and its measured effect
-    /// beyond the protocol's one cycle (default: the scenario's [plant] transport_delay_s,
+    /// (default 0). --cms, --rsi-listen: the endpoint's transport delay, from a set-point's
+    /// arrival to the axes reaching it (default: the scenario's [plant] transport_delay_s,
     /// 0.048 s, which `cuebench plant` emulates).
     #[arg(long)]
     measured_delay_s: Option<f64>,

@@ -2,7 +2,7 @@
 //! thread (never blocking: a full queue drops and counts), which turns them into the same
 //! messages as `recording.mcap` and publishes them on a `hil::foxglove::LiveServer`. Measured
 //! signals are aligned as in the recording, so the view runs the measurement lag behind
-//! (transport delay + 1 cycle, 60 ms by default); `/vehicle/velocity` is `null` live (it is
+//! (the transport delay, 48 ms by default); `/vehicle/velocity` is `null` live (it is
 //! filled from the vehicle after the session). Pacing is the session's: wall time in real
 //! time, as fast as it runs in lockstep.
 

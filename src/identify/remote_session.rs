@@ -8,8 +8,9 @@
 //! the references follow the endpoint's clock (IPOC).
 //!
 //! Alignment: the IMU sample of the motion commanded in cycle k arrives with the state of cycle
-//! k + 1 + d/dt, where d is the endpoint's delay between command and measurement (the
-//! emulator's `[plant] transport_delay_s`). The record is shifted by those whole cycles with
+//! k + d/dt, where d is the endpoint's transport delay (it reaches a set-point d after the
+//! set-point arrives; the emulator's `[plant] transport_delay_s`), as
+//! `session::measurement_lag_cycles` derives. The record is shifted by those whole cycles with
 //! the session's `align_measurements`, exactly as `run_session` does in process, and a
 //! fractional rest of d is removed in the frequency domain before the fit.
 
@@ -21,8 +22,9 @@ use crate::nodes::cueing_client::RecordSink;
 use crate::run_folder::CycleRecord;
 use crate::scenario::ClockMode;
 use crate::session::{
-    align_measurements, build_controller, build_vehicle_source, motion_bind_address,
-    mpmca_node_settings, neutral_position, vehicle_node_settings, SessionParts,
+    align_measurements, build_controller, build_vehicle_source, measurement_lag_cycles,
+    measurement_residual_delay_s, motion_bind_address, mpmca_node_settings, neutral_position,
+    vehicle_node_settings, SessionParts,
 };
 use anyhow::{bail, Context};
 use hil::rsi::ClientSettings;
@@ -75,8 +77,8 @@ pub struct RemoteSettings {
     /// Longest wait for the endpoint's first state. CLI default 60 s listening, 5 s after the
     /// first hello.
     pub connect_timeout: Duration,
-    /// Delay of the endpoint's measured f^m behind the command beyond the protocol's one cycle,
-    /// s (≥ 0). `None`: the scenario's `[plant] transport_delay_s` (0.048 s by default), which
+    /// The endpoint's transport delay, s (≥ 0): it reaches a set-point this long after the set-point
+    /// arrives (`session::measurement_lag_cycles` turns it into the alignment of f^m). `None`: the scenario's `[plant] transport_delay_s` (0.048 s by default), which
     /// is what `cuebench plant` emulates with the same scenario.
     pub measured_delay_s: Option<f64>,
     /// Lockstep (default) or real time.
@@ -102,18 +104,16 @@ pub fn remote_cycles(experiment: &AxisExperiment, lag_cycles: usize) -> u64 {
         .max((experiment.samples() + lag_cycles) as u64)
 }
 
-/// f^m's whole-cycle lag (one protocol cycle + the delay's whole cycles) and the rest of the
-/// delay, s, for a delay of `delay_s` at cycles of `dt` s.
+/// f^m's whole-cycle lag and the rest of the delay, s, for an endpoint that reaches each
+/// set-point `delay_s` after it arrives (as the emulator does), at cycles of `dt` s; both from
+/// `session` (their one owner).
 pub fn alignment_for(delay_s: f64, dt: f64) -> anyhow::Result<MeasuredAlignment> {
     if !(delay_s.is_finite() && delay_s >= 0.0) {
         bail!("--measured-delay-s must be a finite delay ≥ 0 s, got {delay_s}");
     }
-    let whole = (delay_s / dt).round();
-    let rest = delay_s - whole * dt;
     Ok(MeasuredAlignment {
-        lag_cycles: whole as usize + 1,
-        // Round-off of a whole-cycle delay (0.048 − 4 × 0.012) is no delay.
-        residual_delay_s: if rest.abs() < 1e-12 { 0.0 } else { rest },
+        lag_cycles: measurement_lag_cycles(delay_s, dt),
+        residual_delay_s: measurement_residual_delay_s(delay_s, dt),
     })
 }
 
@@ -299,18 +299,18 @@ mod tests {
     #[test]
     fn alignment_splits_the_delay_into_whole_cycles_and_a_rest() {
         // The emulator's default transport delay, 48 ms = 4 cycles of 12 ms: the session's
-        // lag round(0.048 / 0.012) + 1 = 5 (session.rs), no rest.
+        // lag round(0.048 / 0.012) = 4 (session.rs), no rest.
         let a = alignment_for(0.048, 0.012).unwrap();
-        assert_eq!(a.lag_cycles, 5);
+        assert_eq!(a.lag_cycles, 4);
         assert_eq!(a.residual_delay_s, 0.0);
-        // 50 ms: 4 whole cycles + 2 ms.
+        // 50 ms: 4 whole cycles; the aligned sample is taken 2 ms before its segment ends.
         let a = alignment_for(0.050, 0.012).unwrap();
-        assert_eq!(a.lag_cycles, 5);
-        assert!((a.residual_delay_s - 0.002).abs() < 1e-12);
-        // 55 ms rounds to 5 cycles, −5 ms rest.
+        assert_eq!(a.lag_cycles, 4);
+        assert!((a.residual_delay_s + 0.002).abs() < 1e-12);
+        // 55 ms rounds to 5 cycles; the sample comes 5 ms after its segment's end.
         let a = alignment_for(0.055, 0.012).unwrap();
-        assert_eq!(a.lag_cycles, 6);
-        assert!((a.residual_delay_s + 0.005).abs() < 1e-12);
+        assert_eq!(a.lag_cycles, 5);
+        assert!((a.residual_delay_s - 0.005).abs() < 1e-12);
         assert!(alignment_for(-0.01, 0.012).is_err());
         assert!(alignment_for(f64::NAN, 0.012).is_err());
     }
