@@ -125,6 +125,9 @@ pub struct SessionResult {
     /// The control inputs [δr, δp, δψ, δc] the helicopter received at every vehicle step
     /// (`vehicle.dt`, from t = 0; empty for an excitation source).
     pub vehicle_inputs: Vec<[f64; 4]>,
+    /// The reference ŷ at every vehicle step (`vehicle.dt`, from t = 0; empty for an
+    /// excitation source), for eq. (27)/(28) at the paper's ts.
+    pub vehicle_references: Vec<[f64; 6]>,
 }
 
 /// Progress callback: called with the number of cycles done.
@@ -320,6 +323,7 @@ pub fn run_session_live(
         .iter()
         .map(|d| d.to_array())
         .collect();
+    let vehicle_references = source.vehicle().reference_log().to_vec();
     let velocities = source.velocity_log();
     for (k, r) in records.iter_mut().enumerate() {
         if let Some(v) = velocities.get(k) {
@@ -337,6 +341,7 @@ pub fn run_session_live(
         mpmca_end,
         vehicle_node: vehicle_report,
         vehicle_inputs,
+        vehicle_references,
     })
 }
 

@@ -37,6 +37,8 @@ fn result(trial: u32, predictor: Predictor, j_y: f64, e0: f64) -> TrialResult {
         predictor,
         j_y,
         e: [e0, 2.0 * e0, 0.0, 0.0, 0.0, 1.0].into(),
+        j_y_step: Some(2.0 * j_y),
+        e_per_sample_step: Some([10.0 * e0, 0.0, 0.0, 0.0, 0.0, 0.0].into()),
         wall_time_s: 0.0,
         cycles: 0,
         early_stop: None,
@@ -202,4 +204,53 @@ fn the_motion_perceiving_pilot_hovers_differently_with_the_mpmca_and_the_cwa() {
         "D no longer identical: {m} vs {c}"
     );
     assert_eq!(r.mean_d_difference, Some(m - c));
+}
+
+#[test]
+fn the_paper_forms_sum_the_six_ms_steps_with_the_cycle_rows_among_them() {
+    // One 0.6 s session of trial 1 (PMP). The vehicle's step log holds ŷ at every 6 ms step;
+    // its even steps are the cycles' references bit for bit (the frame of cycle k is ŷ at step
+    // 2k), so the paper's eq. (27) with y^e held is the 12 ms J_y plus the odd steps' terms.
+    let trial = hover_trial_path(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/pilot"),
+        1,
+    );
+    let s = prediction_scenario(&trial, 0.6, Predictor::Pmp);
+    let r = cuebench::session::run_session(&s, None).unwrap();
+    let log = &r.vehicle_references;
+    let rows: Vec<_> = r
+        .records
+        .iter()
+        .filter(|c| c.expected.iter().all(|v| v.is_finite()))
+        .collect();
+    // 0.6 s at 12 ms: 50 cycles and the row answering the plant's final state.
+    assert_eq!(rows.len(), 51);
+    assert!(log.len() >= 100, "{} steps", log.len());
+    let w = cuebench::metrics::wy_diagonal();
+    let mut odd = 0.0;
+    let mut even = 0;
+    for (k, c) in rows.iter().enumerate() {
+        let Some(step) = log.get(2 * k) else { continue };
+        assert_eq!(*step, c.reference, "cycle {k}");
+        even += 1;
+        if let Some(next) = log.get(2 * k + 1) {
+            odd += (0..6)
+                .map(|i| w[i] * (c.expected[i] - next[i]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+        }
+    }
+    assert!(even >= 50);
+    let (f, summary) = cuebench::closed_loop_experiments::figures_of(&s, 0.1, &r);
+    let j12 = summary.cueing_cost_j_y;
+    let j6 = f.j_y_step.unwrap();
+    assert!(odd > 0.0);
+    assert!(
+        (j6 - (j12 + odd)).abs() <= 1e-9 * j6,
+        "J_y 6 ms {j6} vs 12 ms {j12} + odd steps {odd}"
+    );
+    // Eq. (28) as printed: every channel a finite, non-negative sum here (ŷ never exactly 0
+    // on a step with error in this trial's first 0.6 s, or the channel would be +∞).
+    let e = f.e_per_sample_step.unwrap();
+    assert!(e.iter().all(|x| *x >= 0.0), "{e:?}");
 }

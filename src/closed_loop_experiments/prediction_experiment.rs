@@ -102,8 +102,12 @@ pub struct TrialResult {
     pub predictor: Predictor,
     /// Eq. (27) of y^e against ŷ over the session (12 ms samples).
     pub j_y: f64,
-    /// Eq. (28) per channel (dimensionless).
+    /// Eq. (28) per channel (dimensionless), ratio of sums over the 12 ms cycles.
     pub e: ChannelValues,
+    /// The paper's eq. (27): over the 6 ms vehicle steps, y^e held over each cycle.
+    pub j_y_step: Option<f64>,
+    /// The paper's eq. (28) as printed: Σ err²/ŷ² per 6 ms sample, per channel.
+    pub e_per_sample_step: Option<ChannelValues>,
     /// Wall time of the session, s.
     pub wall_time_s: f64,
     /// Control cycles recorded.
@@ -124,6 +128,10 @@ pub struct PredictorMean {
     pub j_y: f64,
     /// Mean of eq. (28) over trials, per channel.
     pub e: ChannelValues,
+    /// Mean of the paper's eq. (27) at 6 ms (`None` if a trial lacks it).
+    pub j_y_step: Option<f64>,
+    /// Mean of the paper's eq. (28) as printed, per channel (`None` if a trial lacks it).
+    pub e_per_sample_step: Option<ChannelValues>,
 }
 
 /// What Experiment II measured.
@@ -143,6 +151,8 @@ pub struct PredictionReport {
     pub pmp_below_every_edp: Option<bool>,
     /// Lowest EDP mean J_y and its α.
     pub best_edp: Option<(f64, f64)>,
+    /// Lowest EDP mean of the paper's J_y at 6 ms and its α.
+    pub best_edp_step: Option<(f64, f64)>,
 }
 
 /// Averages `results` per predictor, in the order of `predictors` (predictors without results
@@ -158,21 +168,53 @@ pub fn aggregate(results: &[TrialResult], predictors: &[Predictor]) -> Vec<Predi
             let n = rows.len() as f64;
             let mut e = [0.0; 6];
             let mut j = 0.0;
+            let mut j_step = Some(0.0);
+            let mut e_step = Some([0.0; 6]);
             for r in &rows {
                 j += r.j_y;
-                let v = [r.e.fx, r.e.fy, r.e.fz, r.e.wx, r.e.wy, r.e.wz];
-                for (s, x) in e.iter_mut().zip(v) {
+                for (s, x) in e.iter_mut().zip(channels(&r.e)) {
                     *s += x;
                 }
+                j_step = j_step.zip(r.j_y_step).map(|(s, x)| s + x);
+                e_step = e_step
+                    .zip(r.e_per_sample_step.as_ref())
+                    .map(|(s, x)| std::array::from_fn(|i| s[i] + channels(x)[i]));
             }
             Some(PredictorMean {
                 predictor: *p,
                 trials: rows.len(),
                 j_y: j / n,
                 e: e.map(|s| s / n).into(),
+                j_y_step: j_step.map(|s| s / n),
+                e_per_sample_step: e_step.map(|s| s.map(|x| x / n).into()),
             })
         })
         .collect()
+}
+
+/// The CSV columns of the paper's forms at 6 ms.
+const STEP_COLUMNS: &str = "j_y_step,e_per_sample_fx,e_per_sample_fy,e_per_sample_fz,\
+                            e_per_sample_wx,e_per_sample_wy,e_per_sample_wz";
+
+/// The cells of [`STEP_COLUMNS`] (empty when absent).
+fn step_cells(j: Option<f64>, e: Option<&ChannelValues>) -> String {
+    let j = j.map_or(String::new(), |j| format!("{j:.6e}"));
+    let e = e.map_or(
+        [
+            String::new(),
+            String::new(),
+            String::new(),
+            String::new(),
+            String::new(),
+            String::new(),
+        ],
+        |e| channels(e).map(|x| format!("{x:.6e}")),
+    );
+    format!("{j},{}", e.join(","))
+}
+
+fn channels(v: &ChannelValues) -> [f64; 6] {
+    [v.fx, v.fy, v.fz, v.wx, v.wy, v.wz]
 }
 
 /// The scenario of one session: the embedded default hover replayed from `trial_file`, for
@@ -262,6 +304,8 @@ impl TrialResult {
             predictor,
             j_y: f.j_y,
             e: f.e.into(),
+            j_y_step: f.j_y_step,
+            e_per_sample_step: f.e_per_sample_step.map(Into::into),
             wall_time_s: f.wall_time_s,
             cycles: f.cycles,
             early_stop: f.early_stop.clone(),
@@ -283,20 +327,26 @@ impl PredictionReport {
             .iter()
             .find(|m| m.predictor == Predictor::Pmp)
             .map(|m| m.j_y);
-        let edp: Vec<(f64, f64)> = means
-            .iter()
-            .filter_map(|m| match m.predictor {
-                Predictor::Edp { alpha } => Some((alpha, m.j_y)),
-                Predictor::Pmp => None,
-            })
-            .collect();
+        let edp_of = |j: &dyn Fn(&PredictorMean) -> Option<f64>| -> Vec<(f64, f64)> {
+            means
+                .iter()
+                .filter_map(|m| match m.predictor {
+                    Predictor::Edp { alpha } => j(m).map(|j| (alpha, j)),
+                    Predictor::Pmp => None,
+                })
+                .collect()
+        };
+        let edp = edp_of(&|m| Some(m.j_y));
+        let best = |v: &[(f64, f64)]| v.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1));
+        let best_edp_step = best(&edp_of(&|m| m.j_y_step));
         let mut report = PredictionReport {
             duration_s,
             trials,
             sessions,
             means,
             pmp_below_every_edp: None,
-            best_edp: edp.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1)),
+            best_edp: best(&edp),
+            best_edp_step,
         };
         if let (Some(p), false, 0) = (pmp, edp.is_empty(), report.early_stops()) {
             report.pmp_below_every_edp = Some(edp.iter().all(|(_, j)| p < *j));
@@ -312,9 +362,14 @@ impl PredictionReport {
             .count()
     }
 
-    /// CSV of the means: `predictor,alpha,trials,j_y,e_fx,…,e_wz` (alpha empty for PMP).
+    /// CSV of the means: `predictor,alpha,trials,j_y,e_fx,…,e_wz` (the bench's forms, 12 ms),
+    /// then `j_y_step,e_per_sample_fx,…,e_per_sample_wz` (the paper's, 6 ms; empty when
+    /// absent); alpha empty for PMP.
     pub fn means_csv(&self) -> String {
-        let mut s = String::from("predictor,alpha,trials,j_y,e_fx,e_fy,e_fz,e_wx,e_wy,e_wz\n");
+        let mut s = format!(
+            "predictor,alpha,trials,j_y,e_fx,e_fy,e_fz,e_wx,e_wy,e_wz,{}\n",
+            STEP_COLUMNS
+        );
         for m in &self.means {
             let (name, alpha) = match m.predictor {
                 Predictor::Pmp => ("pmp", String::new()),
@@ -322,17 +377,27 @@ impl PredictionReport {
             };
             let e = &m.e;
             s += &format!(
-                "{name},{alpha},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}\n",
-                m.trials, m.j_y, e.fx, e.fy, e.fz, e.wx, e.wy, e.wz
+                "{name},{alpha},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{}\n",
+                m.trials,
+                m.j_y,
+                e.fx,
+                e.fy,
+                e.fz,
+                e.wx,
+                e.wy,
+                e.wz,
+                step_cells(m.j_y_step, m.e_per_sample_step.as_ref())
             );
         }
         s
     }
 
-    /// CSV of every session: `trial,predictor,alpha,j_y,e_fx,…,e_wz,wall_time_s`.
+    /// CSV of every session: `trial,predictor,alpha,j_y,e_fx,…,e_wz,wall_time_s,cycles`, then
+    /// the paper's forms as in [`Self::means_csv`].
     pub fn sessions_csv(&self) -> String {
-        let mut s = String::from(
-            "trial,predictor,alpha,j_y,e_fx,e_fy,e_fz,e_wx,e_wy,e_wz,wall_time_s,cycles\n",
+        let mut s = format!(
+            "trial,predictor,alpha,j_y,e_fx,e_fy,e_fz,e_wx,e_wy,e_wz,wall_time_s,cycles,{}\n",
+            STEP_COLUMNS
         );
         for r in &self.sessions {
             let (name, alpha) = match r.predictor {
@@ -341,8 +406,18 @@ impl PredictionReport {
             };
             let e = &r.e;
             s += &format!(
-                "{},{name},{alpha},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.3},{}\n",
-                r.trial, r.j_y, e.fx, e.fy, e.fz, e.wx, e.wy, e.wz, r.wall_time_s, r.cycles
+                "{},{name},{alpha},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.3},{},{}\n",
+                r.trial,
+                r.j_y,
+                e.fx,
+                e.fy,
+                e.fz,
+                e.wx,
+                e.wy,
+                e.wz,
+                r.wall_time_s,
+                r.cycles,
+                step_cells(r.j_y_step, r.e_per_sample_step.as_ref())
             );
         }
         s
@@ -421,8 +496,41 @@ impl PredictionReport {
                 e.wz
             );
         }
+        s += &format!(
+            "the paper's forms (ts = 6 ms, y^e held over each cycle): J_y (27) and e (28) as \
+             printed, Σ err²/ŷ² per sample\n{:<14} {:>10}  {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}\n",
+            "predictor", "J_y 6 ms", "e_fx", "e_fy", "e_fz", "e_wx", "e_wy", "e_wz"
+        );
+        for m in &self.means {
+            let j = m.j_y_step.map_or("-".to_string(), |j| format!("{j:.4}"));
+            let e = m.e_per_sample_step.as_ref().map_or(
+                [
+                    "-".to_string(),
+                    "-".into(),
+                    "-".into(),
+                    "-".into(),
+                    "-".into(),
+                    "-".into(),
+                ],
+                |e| channels(e).map(|x| format!("{x:.3e}")),
+            );
+            s += &format!(
+                "{:<14} {:>10}  {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}\n",
+                m.predictor.label(),
+                j,
+                e[0],
+                e[1],
+                e[2],
+                e[3],
+                e[4],
+                e[5]
+            );
+        }
         if let Some((a, j)) = self.best_edp {
-            s += &format!("best EDP: α = {a:.4} (J_y {j:.4})\n");
+            s += &format!("best EDP by J_y at 12 ms (the bench's form): α = {a:.4} (J_y {j:.4})\n");
+        }
+        if let Some((a, j)) = self.best_edp_step {
+            s += &format!("best EDP by J_y at 6 ms (the paper's form): α = {a:.4} (J_y {j:.4})\n");
         }
         for r in self.sessions.iter().filter(|r| r.early_stop.is_some()) {
             s += &format!(

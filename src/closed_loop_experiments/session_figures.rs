@@ -5,6 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::metrics::{paper_time_step_metrics, wy_diagonal};
 use crate::run_folder::{RunInfo, Summary};
 use crate::scenario::Scenario;
 use crate::session::{run_session, session_cycles, Progress, SessionResult};
@@ -20,8 +21,17 @@ pub struct SessionFigures {
     pub prediction: String,
     /// Eq. (27): cueing cost of y^e against ŷ over the session (12 ms samples).
     pub j_y: f64,
-    /// Eq. (28) per channel `[fx, fy, fz, wx, wy, wz]` (dimensionless).
+    /// Eq. (28) per channel `[fx, fy, fz, wx, wy, wz]` (dimensionless), ratio of sums over
+    /// the 12 ms cycles.
     pub e: [f64; 6],
+    /// Eq. (27) as the paper sums it, over the vehicle's 6 ms steps with y^e held over each
+    /// cycle (`metrics::paper_time_step_metrics`); absent for an excitation source.
+    #[serde(default)]
+    pub j_y_step: Option<f64>,
+    /// Eq. (28) as printed, Σ err²/ŷ² per sample over the 6 ms steps, per channel; absent for
+    /// an excitation source.
+    #[serde(default)]
+    pub e_per_sample_step: Option<[f64; 6]>,
     /// Eq. (29): hover score from `hover_score_start_s` on, m/s; absent when the session is
     /// shorter than the window start.
     pub hover_score_d: Option<f64>,
@@ -66,12 +76,22 @@ pub fn figures_of(
     let sum = Summary::from_records(&r.records, &info);
     let expected = session_cycles(scenario, scenario.prediction.dt);
     let e = &sum.normalized_error;
+    let per_cycle: Vec<[f64; 6]> = r.records.iter().map(|c| c.expected).collect();
+    let steps_per_cycle = (scenario.prediction.dt / scenario.vehicle.dt).round() as usize;
+    let step = paper_time_step_metrics(
+        &per_cycle,
+        &r.vehicle_references,
+        steps_per_cycle,
+        &wy_diagonal(),
+    );
     let figures = SessionFigures {
         scenario: scenario.name.clone(),
         controller: scenario.controller_label().into(),
         prediction: scenario.prediction_label(),
         j_y: sum.cueing_cost_j_y,
         e: [e.fx, e.fy, e.fz, e.wx, e.wy, e.wz],
+        j_y_step: step.map(|m| m.cueing_cost_j_y),
+        e_per_sample_step: step.map(|m| m.normalized_error_per_sample),
         hover_score_d: sum.hover_score_d,
         hover_score_start_s: hover_score_start,
         cycles: r.records.len(),

@@ -68,6 +68,8 @@ pub struct Vehicle {
     predictor: Predictor,
     frame: ReferenceFrame,
     applied_log: Vec<ControlInputs>,
+    /// ŷ at every vehicle step (helicopter sources; empty for an excitation).
+    reference_log: Vec<[f64; 6]>,
     /// The motion the pilot feels, y^m (H; m/s², rad/s), held until the next [`Vehicle::feel`];
     /// at rest until the first.
     felt: [f64; 6],
@@ -228,6 +230,7 @@ impl Vehicle {
                 applied_inputs: [f64::NAN; 4],
             },
             applied_log: Vec::with_capacity(hil::preallocation::preallocation(steps)),
+            reference_log: Vec::with_capacity(hil::preallocation::preallocation(steps)),
             felt: super::excitation::REST,
         })
     }
@@ -241,6 +244,13 @@ impl Vehicle {
     /// recorded-input format of a synthetic flight (replaying it reproduces the flight).
     pub fn applied_log(&self) -> &[ControlInputs] {
         &self.applied_log
+    }
+
+    /// The reference ŷ = [fx, fy, fz, ωx, ωy, ωz] (H; m/s², rad/s) at every vehicle step so
+    /// far, y(x_k, δ_k) of step k (eq. (6)) as the frame of a cycle carries it at the cycle's
+    /// first step; empty for an excitation. What eq. (27)/(28) sum over at the paper's ts.
+    pub fn reference_log(&self) -> &[[f64; 6]] {
+        &self.reference_log
     }
 
     /// Whether the pilot flies on the felt motion (a synthetic pilot with motion perception
@@ -284,9 +294,11 @@ impl Vehicle {
                             mapping.map(&stick.poll().unwrap_or([f64::NAN; 4]))
                         }
                     };
+                    let now = h.stepper.outputs(&h.state, &applied);
+                    let reference = head_reference(&now);
+                    self.reference_log.push(reference);
                     if first {
-                        let now = h.stepper.outputs(&h.state, &applied);
-                        self.frame.reference = head_reference(&now);
+                        self.frame.reference = reference;
                         self.frame.helicopter_velocity = [now.u, now.v, now.w];
                         self.frame.applied_inputs = applied.to_array();
                         match &mut self.predictor {
