@@ -149,6 +149,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "(left: whole f^m_y; right: its cabin-mode band, high-pass at 12 rad/s; ω in rad/s, \
              δr−fy phase in degrees at ω)"
         );
+        for b in &c.boundaries {
+            let g = |v: Option<f64>| v.map_or("none swept".to_string(), |v| format!("{v}"));
+            println!(
+                "cabin-mode loop, OM {}: stable up to K = {}, grows from K = {}{} (default K = {})",
+                if b.om { "on" } else { "off" },
+                g(b.largest_stable_gain),
+                g(b.smallest_unstable_gain),
+                b.unstable_over_default
+                    .map_or(String::new(), |r| format!(", {r:.1} × the default")),
+                b.default_gain
+            );
+        }
     }
     println!("wrote {}", folder.path().display());
     Ok(())

@@ -7,6 +7,7 @@
 //! supervisor had to stop the motion. The BDFT gain, which the paper does not give, is swept.
 
 use anyhow::Context;
+use models::pilot::BiodynamicFeedthroughParameters;
 use serde::Serialize;
 
 use super::parallel_sessions::run_parallel;
@@ -87,6 +88,55 @@ pub struct LateralOscillationReport {
     pub seed: u64,
     /// Runs, per gain with the OM and without.
     pub runs: Vec<LateralRun>,
+    /// Where the sweep finds the cabin-mode loop turning unstable, with the OM and without.
+    pub boundaries: Vec<StabilityBoundary>,
+}
+
+/// The BDFT gain at which the lateral cabin-mode loop (pilot's arm → δr → helicopter → MPMCA →
+/// plant → f^m_y → arm) turns unstable in a sweep, for one OM setting. From the cabin-mode band
+/// of the runs: a run is stable when its growth rate is ≤ 0, unstable when it grows (σ > 0 and
+/// its largest window RMS above [`GROWTH_FACTOR`] × the first), undecided in between.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StabilityBoundary {
+    /// The OM in the MPMCA.
+    pub om: bool,
+    /// Largest swept gain below the smallest unstable one whose run is stable.
+    pub largest_stable_gain: Option<f64>,
+    /// Smallest swept gain whose run grows.
+    pub smallest_unstable_gain: Option<f64>,
+    /// The scenario's default gain ([`BiodynamicFeedthroughParameters::default`]).
+    pub default_gain: f64,
+    /// `smallest_unstable_gain / default_gain`: how many times the default arm gain the loop
+    /// needs to oscillate (an upper bound of the gain margin at the default).
+    pub unstable_over_default: Option<f64>,
+}
+
+impl StabilityBoundary {
+    /// The boundary of the runs with `om` among `runs`.
+    pub fn of_runs(runs: &[LateralRun], om: bool) -> StabilityBoundary {
+        let mut own: Vec<&LateralRun> = runs.iter().filter(|r| r.om == om).collect();
+        own.sort_by(|a, b| a.lateral_gain.total_cmp(&b.lateral_gain));
+        let grows = |r: &LateralRun| {
+            let c = &r.cabin_mode;
+            matches!((c.growth_rate, c.rms_first, c.rms_max),
+                (Some(s), Some(a), Some(b)) if s > 0.0 && b > GROWTH_FACTOR * a)
+        };
+        let stable = |r: &LateralRun| r.cabin_mode.growth_rate.is_some_and(|s| s <= 0.0);
+        let unstable = own.iter().find(|r| grows(r)).map(|r| r.lateral_gain);
+        let largest_stable_gain = own
+            .iter()
+            .filter(|r| unstable.is_none_or(|u| r.lateral_gain < u) && stable(r))
+            .map(|r| r.lateral_gain)
+            .last();
+        let default_gain = BiodynamicFeedthroughParameters::default().lateral_gain;
+        StabilityBoundary {
+            om,
+            largest_stable_gain,
+            smallest_unstable_gain: unstable,
+            default_gain,
+            unstable_over_default: unstable.map(|u| u / default_gain),
+        }
+    }
 }
 
 /// The scenario of one run: the default hover (synthetic pilot, PMP, MPMCA) with motion
@@ -149,10 +199,15 @@ pub fn run_lateral_oscillation(
         );
         Ok::<_, anyhow::Error>(run)
     });
+    let runs = results.into_iter().collect::<anyhow::Result<Vec<_>>>()?;
     Ok(LateralOscillationReport {
         duration_s: settings.duration,
         seed: settings.seed,
-        runs: results.into_iter().collect::<anyhow::Result<Vec<_>>>()?,
+        boundaries: vec![
+            StabilityBoundary::of_runs(&runs, true),
+            StabilityBoundary::of_runs(&runs, false),
+        ],
+        runs,
     })
 }
 
@@ -394,6 +449,50 @@ mod tests {
         assert!((f.frequency.unwrap() - 20.0).abs() <= 0.05);
         let phase = f.phase_deg.unwrap();
         assert!((phase + 40.0).abs() < 1.0, "phase {phase}");
+    }
+
+    fn run(om: bool, k: f64, sigma: f64, growth: f64) -> LateralRun {
+        let f = OscillationFigures {
+            growth_rate: Some(sigma),
+            rms_first: Some(0.01),
+            rms_max: Some(0.01 * growth),
+            frequency: Some(23.0),
+            phase_deg: Some(-130.0),
+        };
+        LateralRun {
+            om,
+            lateral_gain: k,
+            broadband: f,
+            cabin_mode: f,
+            supervisor_stop: None,
+            cycles: 0,
+            planned_cycles: 0,
+            plot: String::new(),
+        }
+    }
+
+    #[test]
+    fn the_boundary_is_the_first_growing_gain_and_the_stable_one_below_it() {
+        // OM off: 0.1 and 0.3 decay, 0.5 creeps (σ > 0, RMS ×1.7: undecided), 0.7 and 1.0
+        // grow. OM on: nothing grows.
+        let runs = vec![
+            run(false, 0.7, 0.27, 100.0),
+            run(false, 0.1, -0.005, 1.0),
+            run(false, 0.5, 0.019, 1.7),
+            run(false, 0.3, -0.006, 1.2),
+            run(false, 1.0, 0.59, 300.0),
+            run(true, 0.1, -0.005, 1.0),
+            run(true, 0.7, 0.06, 2.0),
+        ];
+        let off = StabilityBoundary::of_runs(&runs, false);
+        assert_eq!(off.smallest_unstable_gain, Some(0.7));
+        assert_eq!(off.largest_stable_gain, Some(0.3));
+        // Default gain 0.1 (biodynamic_feedthrough.rs): 0.7 / 0.1 = 7.
+        assert!((off.unstable_over_default.unwrap() - 7.0).abs() < 1e-12);
+        let on = StabilityBoundary::of_runs(&runs, true);
+        assert_eq!(on.smallest_unstable_gain, None);
+        assert_eq!(on.largest_stable_gain, Some(0.1));
+        assert_eq!(on.unstable_over_default, None);
     }
 
     #[test]

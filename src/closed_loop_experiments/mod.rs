@@ -18,6 +18,7 @@ pub use hover_trials::{hover_trial_csv, hover_trial_path, TRIAL_DURATION_S};
 pub use lateral_oscillation::{
     lateral_oscillation_scenario, oscillation_figures, run_lateral_oscillation,
     LateralOscillationReport, LateralOscillationSettings, LateralRun, OscillationFigures,
+    StabilityBoundary,
 };
 pub use oscillation_experiment::{
     axis_row, rms_error, run_oscillation_experiment, verdict, AxisRow, OscillationReport,
