@@ -127,7 +127,7 @@ impl StabilityBoundary {
             .iter()
             .filter(|r| unstable.is_none_or(|u| r.lateral_gain < u) && stable(r))
             .map(|r| r.lateral_gain)
-            .last();
+            .next_back();
         let default_gain = BiodynamicFeedthroughParameters::default().lateral_gain;
         StabilityBoundary {
             om,
