@@ -251,6 +251,23 @@ impl QpBuilder {
         }
     }
 
+    /// Adds the real-time iteration's linearisation damping to a built `qp`: w_k·`weight`·
+    /// ‖u_k − ū_k‖² per stage (w_k the stage weight of eq. (8), ū the inputs the QP was
+    /// linearised along, m/s² and rad/s²; `weight` in the units of a squared input weight of
+    /// eq. (8)). A Levenberg–Marquardt term: it vanishes where the plan is the linearisation
+    /// trajectory, so a fixed point of the iteration is a fixed point without it, but it damps
+    /// the Gauss–Newton step across cycles, which without it can alternate with period two
+    /// (issue 16).
+    pub fn damp_linearisation(&self, qp: &mut StageQp, u_lin: &[InputVector], weight: f64) {
+        for ((c, u), &w) in qp.cost.iter_mut().zip(u_lin).zip(&self.grid.weight) {
+            let w2 = 2.0 * w * weight;
+            for i in 0..NU {
+                c.r[(i, i)] += w2;
+                c.rv[i] -= w2 * u[i];
+            }
+        }
+    }
+
     /// The braking rows of a state (the same for every stage): for each limited axis and each
     /// direction, the chords of the boundary q̇² = 2·a_b·(distance) between consecutive speeds
     /// 0, s_1, …, s_4.

@@ -130,8 +130,18 @@ pub struct Mpmca<M: OutputModel> {
     /// outputs (every cycle) plus a braking rollout (the solve may fail).
     post_solve_time: RecentWallTime,
     braking_rollout_time: RecentWallTime,
+    /// Weight of the linearisation damping (see [`QpBuilder::damp_linearisation`]).
+    linearisation_damping: f64,
     output: CycleOutput,
 }
+
+/// Default weight of the linearisation damping (see [`QpBuilder::damp_linearisation`]), in the
+/// units of a squared input weight (Table 1's input weights squared are 0.04–0.25). Chosen by
+/// `cuebench bench mpc` on the synthetic reference (1000 cycles, unlimited budget): 0 takes
+/// 21.6 Newton steps and 7.95 factorisations per cycle with a period-two alternation of the
+/// applied accelerations, 0.1 → 8.5 steps, 0.2 → 7.0 steps and 1.35 factorisations with
+/// tracking within 1 % per channel, 1.0 costs 13 % of the fy tracking.
+pub const DEFAULT_LINEARISATION_DAMPING: f64 = 0.2;
 
 /// What a rollout keeps besides the states.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -202,6 +212,7 @@ impl<M: OutputModel> Mpmca<M> {
             last_acceleration: AxisVector::zeros(),
             post_solve_time: RecentWallTime::new(INITIAL_POST_SOLVE_TIME),
             braking_rollout_time: RecentWallTime::new(INITIAL_BRAKING_ROLLOUT_TIME),
+            linearisation_damping: DEFAULT_LINEARISATION_DAMPING,
             output: CycleOutput {
                 setpoint: AxisSetpoint {
                     position: position.into(),
@@ -219,6 +230,24 @@ impl<M: OutputModel> Mpmca<M> {
             },
             config,
         })
+    }
+
+    /// Sets the weight of the linearisation damping (0: none, the undamped real-time
+    /// iteration); it must be finite and ≥ 0.
+    pub fn set_linearisation_damping(&mut self, weight: f64) -> Result<(), ConfigError> {
+        if !(weight.is_finite() && weight >= 0.0) {
+            return Err(ConfigError {
+                field: "linearisation_damping".into(),
+                reason: format!("must be finite and >= 0 (got {weight})"),
+            });
+        }
+        self.linearisation_damping = weight;
+        Ok(())
+    }
+
+    /// The weight of the linearisation damping.
+    pub fn linearisation_damping(&self) -> f64 {
+        self.linearisation_damping
     }
 
     /// The configuration.
@@ -462,6 +491,14 @@ impl<M: OutputModel> Mpmca<M> {
             self.fill_reference(input);
             self.builder
                 .build(&mut self.qp, &x0, &self.lin, &self.reference);
+            if self.linearisation_damping > 0.0 {
+                // `work.u`: the inputs of the linearisation trajectory.
+                self.builder.damp_linearisation(
+                    &mut self.qp,
+                    &self.work.u,
+                    self.linearisation_damping,
+                );
+            }
             let solve_budget = budget.map(|b| {
                 b.saturating_sub(clock.now().saturating_sub(start))
                     .saturating_sub(

@@ -61,3 +61,47 @@ fn stage_costs_are_the_weighted_output_products_of_eq_8() {
         }
     }
 }
+
+#[test]
+fn linearisation_damping_adds_the_weighted_input_deviation_to_the_objective() {
+    // Expected value by hand: the damping adds Σ_k w_k·ε·(‖u_k − ū_k‖² − ‖ū_k‖²) to the
+    // objective (the constant w_k·ε·‖ū_k‖² is not part of a QP's objective), so the difference
+    // of the two objectives at a point is that sum; at u = ū it is −Σ w_k·ε·‖ū_k‖².
+    let config = common::config_with_horizon(30);
+    let builder = QpBuilder::new(&config);
+    let p = common::random_problem(&config, 7, 3.0);
+    let n = p.lin.len();
+    let mut plain = StageQp::zeros(n);
+    builder.build(&mut plain, &p.x0, &p.lin, &p.reference);
+    let u_lin: Vec<InputVector> = (0..n)
+        .map(|k| InputVector::from_fn(|i, _| ((k * 7 + i * 3) % 11) as f64 * 0.3 - 1.5))
+        .collect();
+    let eps = 0.2;
+    let mut damped = plain.clone();
+    builder.damp_linearisation(&mut damped, &u_lin, eps);
+    let mut sol = controller::qp::QpSolution::zeros(n);
+    for k in 0..n {
+        sol.u[k] = InputVector::from_fn(|i, _| ((k * 5 + i) % 13) as f64 * 0.25 - 1.0);
+        sol.x[k + 1] = StateVector::from_fn(|i, _| ((k + i) % 5) as f64 * 0.1);
+    }
+    let expected: f64 = (0..n)
+        .map(|k| {
+            builder.grid.weight[k]
+                * eps
+                * ((sol.u[k] - u_lin[k]).norm_squared() - u_lin[k].norm_squared())
+        })
+        .sum();
+    let got = damped.objective(&sol) - plain.objective(&sol);
+    assert!(
+        (got - expected).abs() <= 1e-10 * expected.abs().max(1.0),
+        "objective difference {got} against Σ w_k·ε·(‖u−ū‖² − ‖ū‖²) = {expected}"
+    );
+    // Only R's diagonal and r change.
+    for k in 0..n {
+        assert_eq!(damped.cost[k].q, plain.cost[k].q);
+        assert_eq!(damped.cost[k].s, plain.cost[k].s);
+        let dr = damped.cost[k].r - plain.cost[k].r;
+        assert_eq!(dr, dr.transpose());
+        assert!((dr[(0, 1)]).abs() == 0.0, "stage {k}: off-diagonal change");
+    }
+}

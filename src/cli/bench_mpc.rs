@@ -86,6 +86,10 @@ pub struct Args {
     /// `[controller.mpmca.fallback] braking_ramp`).
     #[arg(long = "braking-ramp-s", alias = "braking-ramp")]
     pub braking_ramp: Option<f64>,
+    /// Weight of the real-time iteration's linearisation damping (0: undamped; default: the
+    /// controller's, `controller::rti::DEFAULT_LINEARISATION_DAMPING`).
+    #[arg(long)]
+    pub rti_damping: Option<f64>,
     /// Also write one CSV row per cycle (time, iterations, factorisations, status, source,
     /// primal residual).
     #[arg(long)]
@@ -320,6 +324,9 @@ fn run_with<M: controller::OutputModel>(
         None => None,
     };
     let mut mpmca = Mpmca::new(config, model, solver, neutral)?;
+    if let Some(d) = args.rti_damping {
+        mpmca.set_linearisation_damping(d)?;
+    }
     let clock = cuebench::nodes::cueing_client::InstantClock::started_now();
     let budget = Some(Duration::from_secs_f64(args.budget_ms * 1e-3));
     let mut prediction = vec![OutputVector::zeros(); n];
