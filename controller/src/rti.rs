@@ -140,7 +140,9 @@ pub struct Mpmca<M: OutputModel> {
 /// `cuebench bench mpc` on the synthetic reference (1000 cycles, unlimited budget): 0 takes
 /// 21.6 Newton steps and 7.95 factorisations per cycle with a period-two alternation of the
 /// applied accelerations, 0.1 → 8.5 steps, 0.2 → 7.0 steps and 1.35 factorisations with
-/// tracking within 1 % per channel, 1.0 costs 13 % of the fy tracking.
+/// tracking within 1 % per channel, 1.0 costs 13 % of the fy tracking. Its price in the
+/// lockstep regression runs: the cueing cost J_y (eq. 27) rises by 0.06–0.65 % (2.2 % on
+/// `sum-of-sines-fy`).
 pub const DEFAULT_LINEARISATION_DAMPING: f64 = 0.2;
 
 /// What a rollout keeps besides the states.
