@@ -216,7 +216,7 @@ fn the_mcap_recording_matches_the_csv_channel_by_channel() {
     let lag = summary["protocol"]["measurement_lag_cycles"]
         .as_u64()
         .unwrap() as usize;
-    assert_eq!(lag, 5); // round(0.048 / 0.012) + 1
+    assert_eq!(lag, 4); // round(0.048 / 0.012): session::measurement_lag_cycles
     let tf = &by_topic["/tf"];
     assert_eq!(tf.len(), rows - lag);
     for (k, (t, v)) in tf.iter().enumerate() {
