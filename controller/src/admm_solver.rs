@@ -8,15 +8,12 @@
 //! w̃ = argmin ½w'(H + σI + ρC'C)w + (h − σw + C'(y − ρz))'w  s.t. dynamics   (Riccati)
 //! w⁺ = αw̃ + (1−α)w,  ẑ = αCw̃ + (1−α)z,  z⁺ = Π(ẑ + y/ρ),  y⁺ = y + ρ(ẑ − z⁺).
 
-use std::time::Duration;
-
 use nalgebra::SVector;
 
-use crate::clock::Clock;
 use crate::dims::*;
 use crate::qp::{QpSolution, StageQp};
 use crate::riccati::{HessianShift, Riccati};
-use crate::solver::{QpSolver, SolveReport, SolveStatus};
+use crate::solver::{SolveReport, SolveStatus, SolveTimer, TimedQpSolver};
 
 /// ADMM settings. Defaults are tuned for the real-time path (measured with `cuebench bench mpc`).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -350,50 +347,29 @@ impl AdmmSolver {
     }
 }
 
-impl QpSolver for AdmmSolver {
+impl TimedQpSolver for AdmmSolver {
     fn name(&self) -> &'static str {
         "admm-riccati"
     }
 
-    fn solve(
-        &mut self,
-        qp: &StageQp,
-        sol: &mut QpSolution,
-        clock: &dyn Clock,
-        budget: Option<Duration>,
-    ) -> SolveReport {
-        let start = clock.now();
+    fn solve_timed(&mut self, qp: &StageQp, sol: &mut QpSolution, t: &SolveTimer) -> SolveReport {
         let n = qp.stages();
         self.resize(n);
         let mut report = SolveReport::unsolved();
-        let finish = |mut r: SolveReport, status| {
-            r.status = status;
-            r.solve_time = clock.now().saturating_sub(start);
-            r
-        };
-        if sol.stages() != n {
-            return finish(report, SolveStatus::NonFinite);
-        }
-        if !qp.is_finite() {
-            return finish(report, SolveStatus::NonFinite);
-        }
-        if !sol.is_finite() {
-            *sol = QpSolution::zeros(n);
-        }
         if !self.set_masks(qp, sol) {
-            return finish(report, SolveStatus::Infeasible);
+            return t.finish(report, SolveStatus::Infeasible);
         }
         let mut screening_rounds = 0;
         sol.x[0] = qp.x0;
         self.init_z(qp, sol);
         self.set_shift();
         if self.riccati.factor(qp, &self.shift).is_err() {
-            return finish(report, SolveStatus::NonFinite);
+            return t.finish(report, SolveStatus::NonFinite);
         }
         report.factorisations = 1;
         let st = self.settings.clone();
         let alpha = st.alpha;
-        let over_budget = |now: Duration| budget.is_some_and(|b| now.saturating_sub(start) >= b);
+        let over_budget = || t.budget().is_some_and(|b| t.elapsed() >= b);
         for iter in 1..=st.max_iterations {
             report.iterations = iter;
             let rho = self.rho;
@@ -480,7 +456,7 @@ impl QpSolver for AdmmSolver {
                 report.primal_residual = prim;
                 report.dual_residual = dual;
                 if !(prim.is_finite() && dual.is_finite()) {
-                    return finish(report, SolveStatus::NonFinite);
+                    return t.finish(report, SolveStatus::NonFinite);
                 }
                 // Rows are in SI units of order one (m, rad, per s, per s², unit-norm braking
                 // rows): the primal tolerance is per row, eps_abs + eps_rel, not scaled by the
@@ -489,20 +465,20 @@ impl QpSolver for AdmmSolver {
                 let dual_ok = dual <= st.eps_abs + st.eps_rel * dual_scale;
                 if prim_ok && dual_ok {
                     if self.add_violated_rows(qp, sol, prim_scale) == 0 {
-                        return finish(report, SolveStatus::Converged);
+                        return t.finish(report, SolveStatus::Converged);
                     }
                     screening_rounds += 1;
-                    if screening_rounds > st.max_screening_rounds || over_budget(clock.now()) {
-                        let status = if over_budget(clock.now()) {
+                    if screening_rounds > st.max_screening_rounds || over_budget() {
+                        let status = if over_budget() {
                             SolveStatus::OutOfTime
                         } else {
                             SolveStatus::IterationLimit
                         };
-                        return finish(report, status);
+                        return t.finish(report, status);
                     }
                     self.set_shift();
                     if self.riccati.factor(qp, &self.shift).is_err() {
-                        return finish(report, SolveStatus::NonFinite);
+                        return t.finish(report, SolveStatus::NonFinite);
                     }
                     report.factorisations += 1;
                     continue;
@@ -513,22 +489,22 @@ impl QpSolver for AdmmSolver {
                 if report.factorisations <= st.max_refactorisations && dr > 0.0 && pr > 0.0 {
                     let rho_new = (rho * (pr / dr).sqrt()).clamp(st.rho_min, st.rho_max);
                     if rho_new > rho * st.rho_adapt_factor || rho_new < rho / st.rho_adapt_factor {
-                        if over_budget(clock.now()) {
-                            return finish(report, SolveStatus::OutOfTime);
+                        if over_budget() {
+                            return t.finish(report, SolveStatus::OutOfTime);
                         }
                         self.rho = rho_new;
                         self.set_shift();
                         if self.riccati.factor(qp, &self.shift).is_err() {
-                            return finish(report, SolveStatus::NonFinite);
+                            return t.finish(report, SolveStatus::NonFinite);
                         }
                         report.factorisations += 1;
                     }
                 }
             }
-            if over_budget(clock.now()) {
-                return finish(report, SolveStatus::OutOfTime);
+            if over_budget() {
+                return t.finish(report, SolveStatus::OutOfTime);
             }
         }
-        finish(report, SolveStatus::IterationLimit)
+        t.finish(report, SolveStatus::IterationLimit)
     }
 }

@@ -29,7 +29,7 @@ use crate::clock::Clock;
 use crate::dims::*;
 use crate::qp::{QpSolution, StageQp};
 use crate::riccati::{HessianShift, Riccati};
-use crate::solver::{QpSolver, SolveReport, SolveStatus};
+use crate::solver::{SolveReport, SolveStatus, SolveTimer, TimedQpSolver};
 use crate::wall_time::RecentWallTime;
 
 /// Settings of the augmented Lagrangian / semismooth Newton solver.
@@ -554,33 +554,17 @@ impl AlmSolver {
     }
 }
 
-impl QpSolver for AlmSolver {
+impl TimedQpSolver for AlmSolver {
     fn name(&self) -> &'static str {
         "alm-newton-riccati"
     }
 
-    fn solve(
-        &mut self,
-        qp: &StageQp,
-        sol: &mut QpSolution,
-        clock: &dyn Clock,
-        budget: Option<Duration>,
-    ) -> SolveReport {
-        let start = clock.now();
+    fn solve_timed(&mut self, qp: &StageQp, sol: &mut QpSolution, t: &SolveTimer) -> SolveReport {
+        let (clock, budget, start) = (t.clock(), t.budget(), t.start());
+        let finish = |r, status| t.finish(r, status);
         let n = qp.stages();
         self.resize(n);
         let mut report = SolveReport::unsolved();
-        let finish = |mut r: SolveReport, status| {
-            r.status = status;
-            r.solve_time = clock.now().saturating_sub(start);
-            r
-        };
-        if sol.stages() != n || !qp.is_finite() {
-            return finish(report, SolveStatus::NonFinite);
-        }
-        if !sol.is_finite() {
-            *sol = QpSolution::zeros(n);
-        }
         if !self.collect_rows(qp, sol) {
             return finish(report, SolveStatus::Infeasible);
         }

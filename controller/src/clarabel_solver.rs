@@ -2,17 +2,14 @@
 //! point). Used by tests and non-real-time runs; the only file that imports clarabel.
 //! Variable order: [u_0, x_1, u_1, x_2, …, u_{N−1}, x_N].
 
-use std::time::Duration;
-
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 
-use crate::clock::Clock;
 use crate::dims::*;
 use crate::qp::{QpSolution, StageQp};
-use crate::solver::{QpSolver, SolveReport, SolveStatus};
+use crate::solver::{SolveReport, SolveStatus, SolveTimer, TimedQpSolver};
 
 /// Clarabel settings used for the reference solves.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -75,19 +72,12 @@ impl ClarabelSolver {
     }
 }
 
-impl QpSolver for ClarabelSolver {
+impl TimedQpSolver for ClarabelSolver {
     fn name(&self) -> &'static str {
         "clarabel"
     }
 
-    fn solve(
-        &mut self,
-        qp: &StageQp,
-        sol: &mut QpSolution,
-        clock: &dyn Clock,
-        budget: Option<Duration>,
-    ) -> SolveReport {
-        let start = clock.now();
+    fn solve_timed(&mut self, qp: &StageQp, sol: &mut QpSolution, t: &SolveTimer) -> SolveReport {
         let n = qp.stages();
         let nv = STRIDE * n;
         let mut report = SolveReport::unsolved();
@@ -211,8 +201,7 @@ impl QpSolver for ClarabelSolver {
             .chain(a_t.v.iter())
             .all(|v| v.is_finite());
         if !all_finite {
-            report.solve_time = clock.now().saturating_sub(start);
-            return report;
+            return t.finish(report, SolveStatus::NonFinite);
         }
         let p_csc = CscMatrix::new_from_triplets(nv, nv, p.i, p.j, p.v);
         let a_csc = CscMatrix::new_from_triplets(row, nv, a_t.i, a_t.j, a_t.v);
@@ -229,22 +218,16 @@ impl QpSolver for ClarabelSolver {
             .tol_gap_rel(tol)
             .tol_feas(tol)
             .tol_ktratio(tol.max(1e-12));
-        if let Some(bud) = budget {
+        if let Some(bud) = t.budget() {
             builder.time_limit(bud.as_secs_f64());
         }
         let settings = match builder.build() {
             Ok(s) => s,
-            Err(_) => {
-                report.solve_time = clock.now().saturating_sub(start);
-                return report;
-            }
+            Err(_) => return t.finish(report, SolveStatus::NonFinite),
         };
         let mut solver = match DefaultSolver::new(&p_csc, &q, &a_csc, &b, &cones, settings) {
             Ok(s) => s,
-            Err(_) => {
-                report.solve_time = clock.now().saturating_sub(start);
-                return report;
-            }
+            Err(_) => return t.finish(report, SolveStatus::NonFinite),
         };
         solver.solve();
         let status = match solver.solution.status {
@@ -281,11 +264,9 @@ impl QpSolver for ClarabelSolver {
             }
         }
         if status == SolveStatus::Converged && !sol.is_finite() {
-            report.status = SolveStatus::NonFinite;
+            t.finish(report, SolveStatus::NonFinite)
         } else {
-            report.status = status;
+            t.finish(report, status)
         }
-        report.solve_time = clock.now().saturating_sub(start);
-        report
     }
 }

@@ -35,6 +35,6 @@ pub use config::{ConfigError, MpcConfig};
 pub use output_model::{OutputJacobians, OutputModel};
 pub use rti::{CycleInput, CycleOutput, InputError, Mpmca, PlanSource};
 pub use safety_filter::{AxisSetpoint, SafetyFilter};
-pub use solver::{QpSolver, SolveReport, SolveStatus};
+pub use solver::{QpSolver, SolveReport, SolveStatus, SolveTimer, TimedQpSolver};
 pub use solver_choice::SolverKind;
 pub use stand_in_model::StandInModel;

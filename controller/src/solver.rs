@@ -72,6 +72,99 @@ impl SolveReport {
     }
 }
 
+/// One solve in progress: its clock, start and budget, and the checks every structured solver
+/// makes before it starts. [`SolveTimer::begin`] reads the clock once, rejects a solution sized
+/// for another horizon or a QP with a non-finite entry (`NonFinite`), and replaces a non-finite
+/// warm start by zeros; [`SolveTimer::finish`] stamps a report with its status and solve time.
+pub struct SolveTimer<'c> {
+    clock: &'c dyn Clock,
+    start: Duration,
+    budget: Option<Duration>,
+}
+
+impl<'c> SolveTimer<'c> {
+    /// Starts the solve of `qp` into `solution` by `clock` within `budget` (None: no limit).
+    /// `Err` holds the finished report of a solve that cannot start (status `NonFinite`).
+    pub fn begin(
+        qp: &StageQp,
+        solution: &mut QpSolution,
+        clock: &'c dyn Clock,
+        budget: Option<Duration>,
+    ) -> Result<Self, SolveReport> {
+        let timer = Self {
+            clock,
+            start: clock.now(),
+            budget,
+        };
+        let n = qp.stages();
+        if solution.stages() != n || !qp.is_finite() {
+            return Err(timer.finish(SolveReport::unsolved(), SolveStatus::NonFinite));
+        }
+        if !solution.is_finite() {
+            *solution = QpSolution::zeros(n);
+        }
+        Ok(timer)
+    }
+
+    /// The solve's clock.
+    pub fn clock(&self) -> &'c dyn Clock {
+        self.clock
+    }
+
+    /// The clock reading at the start of the solve.
+    pub fn start(&self) -> Duration {
+        self.start
+    }
+
+    /// The wall-time budget of the solve (None: no limit).
+    pub fn budget(&self) -> Option<Duration> {
+        self.budget
+    }
+
+    /// Time since the start of the solve by the solve's clock (one reading).
+    pub fn elapsed(&self) -> Duration {
+        self.clock.now().saturating_sub(self.start)
+    }
+
+    /// `report` with `status` and the solve time up to now (one clock reading).
+    pub fn finish(&self, mut report: SolveReport, status: SolveStatus) -> SolveReport {
+        report.status = status;
+        report.solve_time = self.elapsed();
+        report
+    }
+}
+
+/// A solver of its own (ALM, ADMM, Clarabel): it implements only the body of a solve, and
+/// [`QpSolver::solve`] for it first runs [`SolveTimer::begin`], so every such solver checks its
+/// input and times itself the same way. Wrappers that delegate implement [`QpSolver`] directly.
+pub trait TimedQpSolver {
+    /// Short name for reports.
+    fn name(&self) -> &'static str;
+
+    /// [`QpSolver::solve`] after the checks of [`SolveTimer::begin`]: `qp` and `sol` have the
+    /// same number of stages, `qp` is finite and `sol` a finite warm start.
+    fn solve_timed(&mut self, qp: &StageQp, sol: &mut QpSolution, t: &SolveTimer) -> SolveReport;
+}
+
+impl<S: TimedQpSolver> QpSolver for S {
+    fn name(&self) -> &'static str {
+        TimedQpSolver::name(self)
+    }
+
+    fn solve(
+        &mut self,
+        qp: &StageQp,
+        solution: &mut QpSolution,
+        clock: &dyn Clock,
+        budget: Option<Duration>,
+    ) -> SolveReport {
+        match SolveTimer::begin(qp, solution, clock, budget) {
+            Ok(timer) => self.solve_timed(qp, solution, &timer),
+            Err(report) => report,
+        }
+    }
+}
+
 /// A QP solver for [`StageQp`].
 pub trait QpSolver {
     /// Short name for reports.
@@ -87,4 +180,42 @@ pub trait QpSolver {
         clock: &dyn Clock,
         budget: Option<Duration>,
     ) -> SolveReport;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::clock::ManualClock;
+
+    #[test]
+    fn a_solution_sized_for_another_horizon_ends_the_solve_as_non_finite_after_one_tick() {
+        let qp = StageQp::zeros(3);
+        let mut sol = QpSolution::zeros(4);
+        let clock = ManualClock::new(Duration::from_millis(1));
+        let report = match SolveTimer::begin(&qp, &mut sol, &clock, None) {
+            Ok(_) => panic!("a 4-stage solution was accepted for a 3-stage QP"),
+            Err(report) => report,
+        };
+        assert_eq!(report.status, SolveStatus::NonFinite);
+        // Two readings of a 1 ms ticking clock: start at 0, finish at 1 ms.
+        assert_eq!(report.solve_time, Duration::from_millis(1));
+        assert_eq!(report.iterations, 0);
+    }
+
+    #[test]
+    fn a_non_finite_warm_start_is_replaced_by_zeros() {
+        let qp = StageQp::zeros(2);
+        let mut sol = QpSolution::zeros(2);
+        sol.u[1][3] = f64::NAN;
+        let clock = ManualClock::new(Duration::from_millis(2));
+        let timer =
+            SolveTimer::begin(&qp, &mut sol, &clock, None).expect("a finite 2-stage QP starts");
+        assert_eq!(sol.u[1][3], 0.0);
+        assert!(sol.is_finite());
+        assert_eq!(timer.start(), Duration::ZERO);
+        // The second reading is one 2 ms tick after the start.
+        let report = timer.finish(SolveReport::unsolved(), SolveStatus::Converged);
+        assert_eq!(report.status, SolveStatus::Converged);
+        assert_eq!(report.solve_time, Duration::from_millis(2));
+    }
 }
