@@ -136,7 +136,7 @@ pub fn build_controller(
 }
 
 /// As [`build_controller`], with the MPMCA's QP solver given (`None`: the configured real-time
-/// solver, `[controller.mpmca] solver`, as every session uses). The regression suite passes a solver
+/// solver, `[controller.solver]`, as every session uses). The regression suite passes a solver
 /// that fails on chosen cycles (`regress::FaultySolver`); ignored for the CWA.
 pub fn build_controller_with_solver(
     scenario: &Scenario,
@@ -153,7 +153,7 @@ pub fn build_controller_with_solver(
     let (controller, shadow) = match scenario.controller.kind {
         ControllerKind::Mpmca => {
             let stages = parts.mpc.horizon_steps;
-            let solver = solver.unwrap_or_else(|| parts.mpc.solver.build(stages));
+            let solver = solver.unwrap_or_else(|| scenario.controller.solver.build(stages));
             let mpmca = Mpmca::new(parts.mpc.clone(), parts.cms.clone(), solver, start)
                 .map_err(|e| anyhow::anyhow!("{}: [controller.mpmca] {e}", scenario.name))?;
             let budget = parts.step_budget(scenario.clock.mode);

@@ -1,8 +1,9 @@
 //! Issue 19: the embedded `default.toml` documents every key of the typed sections
-//! (`[controller.mpmca]`, `[plant]`), whose values it leaves to their owners. Every key the
-//! complete saved scenario writes for them (every default expanded, `Scenario::merged_toml`)
-//! must be named in the file's comments, so a key added to `MpcConfig` or `PlantConfig`
-//! without its documentation fails here.
+//! (`[controller.mpmca]`, `[controller.solver]`, `[plant]`), whose values it leaves to their
+//! owners. Every key the complete saved scenario writes for them (every default expanded,
+//! `Scenario::merged_toml`), and every setting of the solver not chosen by default, must be
+//! named in the file's comments, so a key added to `MpcConfig`, `PlantConfig` or a solver's
+//! settings without its documentation fails here.
 
 use cuebench::scenario::Scenario;
 
@@ -31,7 +32,10 @@ fn every_key_of_the_typed_sections_is_documented_in_default_toml() {
     let saved: toml::Table = Scenario::default_embedded().merged_toml().parse().unwrap();
     let mut names = Vec::new();
     keys(&saved["controller"]["mpmca"], &mut names);
+    keys(&saved["controller"]["solver"], &mut names);
     keys(&saved["plant"], &mut names);
+    let admm = controller::SolverSettings::default_for(controller::SolverKind::Admm);
+    keys(&toml::Value::try_from(&admm).unwrap(), &mut names);
     // What the expansion writes: well beyond the two keys the file sets.
     assert!(names.len() >= 30, "{names:?}");
     let undocumented: Vec<&String> = names

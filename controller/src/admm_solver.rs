@@ -1,7 +1,8 @@
-//! The real-time QP solver: ADMM (the OSQP iteration: relaxation, projection, dual update,
-//! residual-balancing ρ) whose equality-constrained subproblem is one Riccati solve, so the
-//! dynamics hold exactly at every iterate and the Hessian is factorised once per QP (again only
-//! when ρ is rebalanced). Warm-started from the shifted previous solution.
+//! ADMM, kept for comparison with the real-time solver (`alm_solver.rs`): the OSQP iteration
+//! (relaxation, projection, dual update, residual-balancing ρ) whose equality-constrained
+//! subproblem is one Riccati solve, so the dynamics hold exactly at every iterate and the
+//! Hessian is factorised once per QP (again only when ρ is rebalanced). Warm-started from the
+//! shifted previous solution.
 //!
 //! Constraint rows C w ∈ [l, h]: the input box, the state box and the braking rows. ADMM on
 //! min ½w'Hw + h'w + I_dyn(w) + I_[l,h](z), Cw = z:

@@ -5,7 +5,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::dims::N_AXES;
 
-/// Everything that defines the MPC problem (eq. (7)–(8)). Defaults are the paper's configuration.
+/// Everything that defines the MPC problem (eq. (7)–(8)) and nothing about how it is solved
+/// (the solver is [`crate::SolverSettings`]). Defaults are the paper's configuration.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MpcConfig {
@@ -29,8 +30,6 @@ pub struct MpcConfig {
     pub oscillation_model: OscillationModelConfig,
     /// What the controller does when a solve fails.
     pub fallback: FallbackSettings,
-    /// The real-time QP solver (`alm` by default, or `admm`).
-    pub solver: crate::solver_choice::SolverKind,
 }
 
 impl Default for MpcConfig {
@@ -46,7 +45,6 @@ impl Default for MpcConfig {
             terminal_constraint: TerminalConstraint::Free,
             oscillation_model: OscillationModelConfig::default(),
             fallback: FallbackSettings::default(),
-            solver: crate::solver_choice::SolverKind::default(),
         }
     }
 }

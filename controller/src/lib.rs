@@ -36,5 +36,5 @@ pub use output_model::{OutputJacobians, OutputModel};
 pub use rti::{CycleInput, CycleOutput, InputError, Mpmca, PlanSource};
 pub use safety_filter::{AxisSetpoint, SafetyFilter};
 pub use solver::{QpSolver, SolveReport, SolveStatus, SolveTimer, TimedQpSolver};
-pub use solver_choice::SolverKind;
+pub use solver_choice::{SolverKind, SolverSettings};
 pub use stand_in_model::StandInModel;

@@ -25,7 +25,7 @@ fn run(config: MpcConfig, cycles: usize, reference: impl Fn(f64) -> OutputVector
     let neutral = common::neutral_axes(&config);
     let safety = SafetyFilter::new(&config.limits);
     // The configured real-time solver (the default: augmented Lagrangian / Riccati).
-    let solver = config.solver.build(n);
+    let solver = controller::SolverSettings::default().build(n);
     let mut mpmca = Mpmca::new(config, StandInModel::new(neutral), solver, neutral).unwrap();
     let clock = ManualClock::new(Duration::ZERO);
     let (mut q, mut v) = (neutral, AxisVector::zeros());

@@ -1,5 +1,6 @@
 //! Fallback on forced failures: shifted previous plan for `cycles_before_braking` cycles, then
-//! the braking plan; set-points always finite and inside the limits.
+//! the braking plan; set-points always finite and inside the limits. Every test runs the default
+//! real-time solver (the ALM), as sessions do.
 
 mod common;
 
@@ -8,14 +9,14 @@ use std::time::Duration;
 use controller::dims::*;
 use controller::qp::{QpSolution, StageQp};
 use controller::{
-    AdmmSettings, AdmmSolver, AlmSettings, AlmSolver, AxisSetpoint, Clock, CycleInput, ManualClock,
-    Mpmca, PlanSource, QpSolver, SafetyFilter, SolveReport, SolveStatus, StandInModel,
+    AxisSetpoint, Clock, CycleInput, ManualClock, PlanSource, QpSolver, SafetyFilter, SolveReport,
+    SolveStatus,
 };
 
 /// A solver that converges normally for the first `good` solves, then fails with `status`,
 /// writing NaN into the solution (the controller must never pass it on).
 struct FailingSolver {
-    inner: AdmmSolver,
+    inner: Box<dyn QpSolver + Send>,
     good: usize,
     calls: usize,
     status: SolveStatus,
@@ -56,20 +57,14 @@ fn failures_follow_shifted_plan_then_brake() {
     let neutral = common::neutral_axes(&config);
     let good = 60;
     let solver = FailingSolver {
-        inner: AdmmSolver::new(AdmmSettings::default(), n),
+        inner: common::default_solver(n),
         good,
         calls: 0,
         status: SolveStatus::IterationLimit,
     };
     let safety = SafetyFilter::new(&config.limits);
     let cycles_before_braking = config.fallback.cycles_before_braking;
-    let mut mpmca = Mpmca::new(
-        config,
-        StandInModel::new(neutral),
-        Box::new(solver),
-        neutral,
-    )
-    .unwrap();
+    let (mut mpmca, _) = common::stand_in_mpmca(config, Box::new(solver));
     let clock = ManualClock::new(Duration::ZERO);
     let (mut q, mut v) = (neutral, AxisVector::zeros());
     let mut pred = vec![OutputVector::zeros(); n];
@@ -127,15 +122,7 @@ fn failures_follow_shifted_plan_then_brake() {
 fn non_finite_measurement_is_a_failed_cycle_with_finite_setpoint() {
     let n = 20;
     let config = common::config_with_horizon(n);
-    let neutral = common::neutral_axes(&config);
-    let solver = AdmmSolver::new(AdmmSettings::default(), n);
-    let mut mpmca = Mpmca::new(
-        config,
-        StandInModel::new(neutral),
-        Box::new(solver),
-        neutral,
-    )
-    .unwrap();
+    let (mut mpmca, neutral) = common::stand_in_mpmca(config, common::default_solver(n));
     let clock = ManualClock::new(Duration::ZERO);
     let pred = vec![OutputVector::new(0.0, 0.0, 9.81, 0.0, 0.0, 0.0); n];
     let mut q = neutral;
@@ -166,15 +153,7 @@ fn non_finite_measurement_is_a_failed_cycle_with_finite_setpoint() {
 fn out_of_time_is_reported_and_falls_back() {
     let n = 20;
     let config = common::config_with_horizon(n);
-    let neutral = common::neutral_axes(&config);
-    let solver = AdmmSolver::new(AdmmSettings::default(), n);
-    let mut mpmca = Mpmca::new(
-        config,
-        StandInModel::new(neutral),
-        Box::new(solver),
-        neutral,
-    )
-    .unwrap();
+    let (mut mpmca, neutral) = common::stand_in_mpmca(config, common::default_solver(n));
     // Every clock reading advances 1 ms; a 2 ms budget expires within the first iterations.
     let clock = ManualClock::new(Duration::from_millis(1));
     let pred = vec![OutputVector::new(0.0, 1.0, 9.81, 0.0, 0.0, 0.0); n];
@@ -196,7 +175,7 @@ fn out_of_time_is_reported_and_falls_back() {
 /// A solver that converges normally but reports every converged solve as out of time: its
 /// result is a finished iterate the controller may only apply with `fallback.apply_iterate`.
 struct LateSolver {
-    inner: AlmSolver,
+    inner: Box<dyn QpSolver + Send>,
 }
 
 impl QpSolver for LateSolver {
@@ -228,7 +207,7 @@ fn lateral_run(
     config.fallback.apply_iterate = apply_iterate;
     let neutral = common::neutral_axes(&config);
     let safety = SafetyFilter::new(&config.limits);
-    let mut mpmca = Mpmca::new(config, StandInModel::new(neutral), solver, neutral).unwrap();
+    let (mut mpmca, _) = common::stand_in_mpmca(config, solver);
     let clock = ManualClock::new(Duration::ZERO);
     let (mut q, mut v) = (neutral, AxisVector::zeros());
     let mut pred = vec![OutputVector::zeros(); n];
@@ -266,8 +245,8 @@ fn lateral_run(
 #[test]
 fn an_applied_iterate_is_followed_like_a_solved_plan() {
     let n = 30;
-    let alm = || AlmSolver::new(AlmSettings::default(), n);
-    let honest = lateral_run(Box::new(alm()), true);
+    let alm = || common::default_solver(n);
+    let honest = lateral_run(alm(), true);
     assert!(honest.iter().all(|(_, s)| *s == PlanSource::Solved));
     // The same converged solutions, reported out of time: applied as iterates, the set-points
     // are bit for bit those of the converged run (the iterate is continued as warm start and
@@ -309,7 +288,7 @@ fn a_ramped_braking_plan_limits_the_jerk_and_still_comes_to_rest() {
     let neutral = common::neutral_axes(&config);
     let good = 60;
     let solver = FailingSolver {
-        inner: AdmmSolver::new(AdmmSettings::default(), n),
+        inner: common::default_solver(n),
         good,
         calls: 0,
         status: SolveStatus::IterationLimit,
@@ -317,13 +296,7 @@ fn a_ramped_braking_plan_limits_the_jerk_and_still_comes_to_rest() {
     let safety = SafetyFilter::new(&config.limits);
     let amax = AxisVector::from_column_slice(&config.limits.acceleration_max);
     let cycles_before_braking = config.fallback.cycles_before_braking;
-    let mut mpmca = Mpmca::new(
-        config,
-        StandInModel::new(neutral),
-        Box::new(solver),
-        neutral,
-    )
-    .unwrap();
+    let (mut mpmca, _) = common::stand_in_mpmca(config, Box::new(solver));
     let clock = ManualClock::new(Duration::ZERO);
     let (mut q, mut v) = (neutral, AxisVector::zeros());
     let mut a_prev = AxisVector::zeros();

@@ -19,7 +19,7 @@ fn rest() -> OutputVector {
 
 fn controller(config: &MpcConfig) -> Mpmca<StandInModel> {
     let neutral = common::neutral_axes(config);
-    let solver = config.solver.build(config.horizon_steps);
+    let solver = controller::SolverSettings::default().build(config.horizon_steps);
     Mpmca::new(config.clone(), StandInModel::new(neutral), solver, neutral).unwrap()
 }
 

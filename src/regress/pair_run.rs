@@ -104,7 +104,7 @@ pub fn run_pair(
     });
     let solver: Option<Box<dyn QpSolver + Send>> = match injection {
         PairInjection::Solver(faults) => Some(Box::new(FaultySolver::new(
-            parts.mpc.solver.build(parts.mpc.horizon_steps),
+            scenario.controller.solver.build(parts.mpc.horizon_steps),
             faults.to_vec(),
         ))),
         PairInjection::Motion(_) => None,

@@ -5,8 +5,8 @@
 //! - the cycle time: `prediction.dt`, `controller.mpmca.cycle_time` and the plant's
 //!   `plant.step_s × plant.cycle_steps` (s).
 //!
-//! The `[controller.mpmca]` and `[plant]` sections are also validated here (ranges), so a bad
-//! value fails at load time, not after a minute of set-up.
+//! The `[controller.mpmca]`, `[controller.solver]` and `[plant]` sections are also validated
+//! here (ranges), so a bad value fails at load time, not after a minute of set-up.
 
 use controller::MpcConfig;
 use plant::PlantConfig;
@@ -19,12 +19,15 @@ const CYCLE_TOLERANCE_S: f64 = 1e-9;
 
 impl Scenario {
     /// The typed `[controller.mpmca]` and `[plant]` sections, range-checked and consistent
-    /// with `[prediction]` (see the module doc). Called by the loader; sessions call it again
+    /// with `[prediction]` (see the module doc); `[controller.solver]` range-checked. Called by the loader; sessions call it again
     /// to get the typed values.
     pub fn controller_and_plant(&self) -> Result<(MpcConfig, PlantConfig), ScenarioError> {
         let mpc: MpcConfig = self.section("controller.mpmca")?;
         mpc.validate().map_err(|e| {
             self.key_error(&format!("controller.mpmca.{}", e.field), e.reason.clone())
+        })?;
+        self.controller.solver.validate().map_err(|e| {
+            self.key_error(&format!("controller.solver.{}", e.field), e.reason.clone())
         })?;
         let plant: PlantConfig = self.section("plant")?;
         let p = &self.prediction;

@@ -161,8 +161,8 @@ impl Scenario {
     }
 
     /// The scenario that runs, as TOML, complete: the merged layers (the embedded default
-    /// documents every key of the typed sections) with `[controller.mpmca]` and `[plant]`
-    /// written out from their typed values, every default expanded. Loading this text again
+    /// documents every key of the typed sections) with `[controller.mpmca]`,
+    /// `[controller.solver]` and `[plant]` written out from their typed values, every default expanded. Loading this text again
     /// gives the same scenario (the run folder's `scenario.toml`; test
     /// `tests/scenario_round_trip.rs`).
     pub fn merged_toml(&self) -> String {
@@ -172,6 +172,9 @@ impl Scenario {
             if let Some(toml::Value::Table(c)) = merged.get_mut("controller") {
                 if let Some(v) = typed(toml::Value::try_from(&mpc)) {
                     c.insert("mpmca".to_string(), v);
+                }
+                if let Some(v) = typed(toml::Value::try_from(&self.controller.solver)) {
+                    c.insert("solver".to_string(), v);
                 }
             }
             if let Some(v) = typed(toml::Value::try_from(&plant)) {

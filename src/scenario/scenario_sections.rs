@@ -2,6 +2,7 @@
 
 use controller::prediction::{EdpSettings, PmpSettings};
 use controller::washout::CwaSettings;
+use controller::SolverSettings;
 use serde::Deserialize;
 
 /// Which predictor produces ŷp.
@@ -53,6 +54,10 @@ pub struct ControllerSettings {
     pub mpmca: toml::Table,
     /// The CWA's settings.
     pub cwa: CwaSettings,
+    /// The MPMCA's QP solver and its settings (`[controller.solver]`, default the ALM with
+    /// its default settings), apart from the problem in `[controller.mpmca]`.
+    #[serde(default)]
+    pub solver: SolverSettings,
 }
 
 /// How time advances.

@@ -203,13 +203,12 @@ fn opaque_sections_deserialise_with_named_errors() {
     #[serde(deny_unknown_fields)]
     struct Mpmca {
         oscillation_model: Om,
-        #[serde(default)]
-        solver: Option<String>,
     }
     let s = Scenario::default_embedded();
+    // The problem section names no solver (that is `[controller.solver]`): with
+    // `deny_unknown_fields`, a `solver` key left in it would fail here.
     let m: Mpmca = s.section("controller.mpmca").unwrap();
     assert_eq!(m.oscillation_model, Om::Included(toml::Table::new()));
-    assert_eq!(m.solver.as_deref(), Some("alm"));
     let s = from_overlay_str(
         "[controller.mpmca]\noscillation_model = \"excluded\"\n",
         USER,
@@ -228,6 +227,52 @@ fn opaque_sections_deserialise_with_named_errors() {
         }
         other => panic!("expected a key error, got {other:?}"),
     }
+}
+
+#[test]
+fn the_solver_and_its_settings_come_from_controller_solver() {
+    use controller::{AdmmSettings, SolverKind, SolverSettings};
+    // Default: the ALM with its default settings (what every session ran before the table
+    // existed, so lockstep runs are unchanged).
+    assert_eq!(
+        Scenario::default_embedded().controller.solver,
+        SolverSettings::default()
+    );
+    let s = from_overlay_str("[controller.solver]\nkind = \"admm\"\nrho = 0.01\n", USER).unwrap();
+    assert_eq!(s.controller.solver.kind(), SolverKind::Admm);
+    assert_eq!(
+        s.controller.solver,
+        SolverSettings::Admm(AdmmSettings {
+            rho: 0.01,
+            ..AdmmSettings::default()
+        })
+    );
+    // The saved scenario writes the table back complete and loads to the same settings.
+    let saved: toml::Table = s.merged_toml().parse().unwrap();
+    assert_eq!(
+        saved["controller"]["solver"]["screen_margin"].as_float(),
+        Some(0.2)
+    );
+    // An out-of-range setting fails at load, named with its path and the user's file.
+    match from_overlay_str(
+        "[controller.solver]\nkind = \"alm\"\npenalty_growth = 0.5\n",
+        USER,
+    ) {
+        Err(ScenarioError::Key {
+            file,
+            path,
+            message,
+        }) => {
+            assert_eq!(
+                (file.as_str(), path.as_str()),
+                (USER, "controller.solver.penalty_growth")
+            );
+            assert!(message.contains("> 1"), "{message}");
+        }
+        other => panic!("expected a key error, got {other:?}"),
+    }
+    // The old place of the choice is an unknown key of the problem description.
+    assert!(from_overlay_str("[controller.mpmca]\nsolver = \"alm\"\n", USER).is_err());
 }
 
 #[test]

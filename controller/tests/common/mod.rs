@@ -4,7 +4,7 @@
 use controller::dims::*;
 use controller::qp::StageQp;
 use controller::qp_builder::{LinearOutput, QpBuilder};
-use controller::{MpcConfig, OutputModel, StandInModel};
+use controller::{MpcConfig, Mpmca, OutputModel, QpSolver, SolverSettings, StandInModel};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 
@@ -18,6 +18,24 @@ pub fn config_with_horizon(n: usize) -> MpcConfig {
 
 pub fn neutral_axes(config: &MpcConfig) -> AxisVector {
     AxisVector::from_column_slice(&config.neutral[..N_AXES])
+}
+
+/// The default real-time solver (the ALM with its default settings, as every session uses)
+/// for `stages` stages.
+pub fn default_solver(stages: usize) -> Box<dyn QpSolver + Send> {
+    SolverSettings::default().build(stages)
+}
+
+/// An MPMCA for `config` on the stand-in output model, starting at rest at its neutral pose,
+/// with `solver`; and that pose.
+pub fn stand_in_mpmca(
+    config: MpcConfig,
+    solver: Box<dyn QpSolver + Send>,
+) -> (Mpmca<StandInModel>, AxisVector) {
+    let neutral = neutral_axes(&config);
+    let mpmca = Mpmca::new(config, StandInModel::new(neutral), solver, neutral)
+        .expect("a valid configuration and a solver sized for it");
+    (mpmca, neutral)
 }
 
 /// A random QP: random stoppable x0 near the neutral pose, random linearisation inputs, a
