@@ -1,0 +1,8 @@
+//! Benchmarks the `cuebench bench` subcommands run: wall-clock timing loops, which belong here
+//! and not in `controller` (the controller never reads a clock; these give it the one wall
+//! clock, `nodes::cueing_client::InstantClock`). Speed is measured here, never in tests.
+
+pub mod mpc;
+pub mod mpc_reference;
+
+pub use mpc::{run_mpc_bench, MpcBench, MpcBenchModel, MpcBenchSummary, TimePercentilesMs};
