@@ -113,32 +113,33 @@ fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
     })
 }
 
+/// Finite and ≥ `min` (`what` names the bound in the message).
+fn at_least(field: &str, v: f64, min: f64, what: &str) -> Result<(), ConfigError> {
+    check(v.is_finite() && v >= min, field, || {
+        format!("must be finite and ≥ {what}, got {v}")
+    })
+}
+
+/// In the open interval (lo, hi).
+fn inside(field: &str, v: f64, (lo, hi): (f64, f64)) -> Result<(), ConfigError> {
+    check(v > lo && v < hi, field, || {
+        format!("must be in ({lo}, {hi}), got {v}")
+    })
+}
+
 fn at_least_one(field: &str, v: usize) -> Result<(), ConfigError> {
     check(v >= 1, field, || format!("must be at least 1, got {v}"))
 }
 
 fn validate_alm(s: &AlmSettings) -> Result<(), ConfigError> {
     positive("penalty", s.penalty)?;
-    check(
-        s.penalty_max.is_finite() && s.penalty_max >= s.penalty,
-        "penalty_max",
-        || {
-            format!(
-                "must be finite and ≥ penalty = {}, got {}",
-                s.penalty, s.penalty_max
-            )
-        },
-    )?;
+    at_least("penalty_max", s.penalty_max, s.penalty, "penalty")?;
     check(
         s.penalty_growth.is_finite() && s.penalty_growth > 1.0,
         "penalty_growth",
         || format!("must be finite and > 1, got {}", s.penalty_growth),
     )?;
-    check(
-        s.residual_decrease > 0.0 && s.residual_decrease < 1.0,
-        "residual_decrease",
-        || format!("must be in (0, 1), got {}", s.residual_decrease),
-    )?;
+    inside("residual_decrease", s.residual_decrease, (0.0, 1.0))?;
     positive("eps_abs", s.eps_abs)?;
     positive("eps_dual_rel", s.eps_dual_rel)?;
     at_least_one("max_iterations", s.max_iterations)?;
@@ -147,50 +148,25 @@ fn validate_alm(s: &AlmSettings) -> Result<(), ConfigError> {
 
 fn validate_admm(s: &AdmmSettings) -> Result<(), ConfigError> {
     positive("rho_min", s.rho_min)?;
-    check(
-        s.rho_max.is_finite() && s.rho_max >= s.rho_min,
-        "rho_max",
-        || {
-            format!(
-                "must be finite and ≥ rho_min = {}, got {}",
-                s.rho_min, s.rho_max
-            )
-        },
-    )?;
+    at_least("rho_max", s.rho_max, s.rho_min, "rho_min")?;
     check(s.rho >= s.rho_min && s.rho <= s.rho_max, "rho", || {
         format!(
             "must be in [rho_min, rho_max] = [{}, {}], got {}",
             s.rho_min, s.rho_max, s.rho
         )
     })?;
-    check(s.sigma.is_finite() && s.sigma >= 0.0, "sigma", || {
-        format!("must be finite and ≥ 0, got {}", s.sigma)
-    })?;
-    check(s.alpha > 0.0 && s.alpha < 2.0, "alpha", || {
-        format!("must be in (0, 2), got {}", s.alpha)
-    })?;
-    check(s.eps_abs.is_finite() && s.eps_abs >= 0.0, "eps_abs", || {
-        format!("must be finite and ≥ 0, got {}", s.eps_abs)
-    })?;
-    check(s.eps_rel.is_finite() && s.eps_rel >= 0.0, "eps_rel", || {
-        format!("must be finite and ≥ 0, got {}", s.eps_rel)
-    })?;
+    at_least("sigma", s.sigma, 0.0, "0")?;
+    inside("alpha", s.alpha, (0.0, 2.0))?;
+    at_least("eps_abs", s.eps_abs, 0.0, "0")?;
+    at_least("eps_rel", s.eps_rel, 0.0, "0")?;
     check(s.eps_abs > 0.0 || s.eps_rel > 0.0, "eps_abs", || {
         "eps_abs and eps_rel are both 0: the iteration could never converge".to_string()
     })?;
     at_least_one("max_iterations", s.max_iterations)?;
     at_least_one("check_interval", s.check_interval)?;
-    check(
-        s.rho_adapt_factor.is_finite() && s.rho_adapt_factor >= 1.0,
-        "rho_adapt_factor",
-        || format!("must be finite and ≥ 1, got {}", s.rho_adapt_factor),
-    )?;
+    at_least("rho_adapt_factor", s.rho_adapt_factor, 1.0, "1")?;
     positive("screen_fraction", s.screen_fraction)?;
-    check(
-        s.screen_margin.is_finite() && s.screen_margin >= 0.0,
-        "screen_margin",
-        || format!("must be finite and ≥ 0, got {}", s.screen_margin),
-    )
+    at_least("screen_margin", s.screen_margin, 0.0, "0")
 }
 
 #[cfg(test)]

@@ -243,7 +243,7 @@ fn print_table(r: &IdentifyReport) {
             k[1],
             k[2],
             k[3],
-            a.cost_eq11,
+            a.fit.cost_eq11,
             a.lines.len(),
             a.periods
         );

@@ -18,12 +18,19 @@ use super::remote_session::{EndpointClock, Handshake};
 /// The report of one identification (`identify.json`; `--json` prints it).
 #[derive(Debug, serde::Serialize)]
 pub struct IdentifyReport {
+    /// The recording, or the closed-loop source and its scenarios.
     pub file: String,
+    /// Sample time of the record, s (the 12 ms control cycle in closed loop).
     pub sample_time_s: f64,
+    /// Samples per axis.
     pub samples: usize,
+    /// Samples per multisine period.
     pub samples_per_period: usize,
+    /// Samples before the first analysed period.
     pub lead_in_samples: usize,
+    /// One report per identified axis.
     pub axes: Vec<AxisReport>,
+    /// Files written (Bode plots; closed loop: and `identify.json`).
     pub plots: Vec<String>,
     /// --cms: the remote endpoint the record came from.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -33,8 +40,11 @@ pub struct IdentifyReport {
 /// The remote endpoint a closed-loop record came from.
 #[derive(Debug, serde::Serialize)]
 pub struct EndpointReport {
+    /// host:port of the endpoint.
     pub address: String,
+    /// How the session started (`--rsi-listen` or the legacy hello).
     pub handshake: Handshake,
+    /// Who paced the cycles.
     pub clock: EndpointClock,
     /// Why there is no `mount` comparison.
     pub mount: &'static str,
@@ -47,6 +57,7 @@ pub const UNKNOWN_MOUNT: &str = "unknown here (remote endpoint): no comparison w
 /// One axis of an [`IdentifyReport`].
 #[derive(Debug, serde::Serialize)]
 pub struct AxisReport {
+    /// "x", "y" or "z".
     pub axis: String,
     /// Eq. (10) coefficients, SI (s, s²).
     pub coefficients: OmCoefficients,
@@ -64,14 +75,17 @@ pub struct AxisReport {
     /// (`plant::MountMode::specific_force_response`); Table 2 as corrected has −8.5 ms (x),
     /// +10.0 ms (y), +10.2 ms (z).
     pub low_frequency_shift_s: f64,
-    pub cost_eq11: f64,
-    pub rms_log_error: f64,
-    pub iterations: usize,
-    pub status: LmStatus,
-    pub start: FitStart,
+    /// How the fit went (written flat into the axis's JSON).
+    #[serde(flatten)]
+    pub fit: FitFigures,
+    /// Whole periods of the record averaged in eq. (9), after the lead-in (more periods, less
+    /// noise in H̃o).
     pub periods: usize,
+    /// The estimate H̃o of eq. (9) at each excited line.
     pub lines: Vec<BlaLine>,
+    /// The configured OM of this axis compared with (`--truth`).
     pub configured: Option<OscillationAxis>,
+    /// The identified OM against `configured`.
     pub errors: Option<AxisErrors>,
     /// Closed loop: the emulator's configured mount mode and the identified poles against it
     /// (absent against a remote endpoint).
@@ -82,17 +96,37 @@ pub struct AxisReport {
     pub alignment: Option<MeasuredAlignment>,
 }
 
+/// The figures of one eq. (11) fit.
+#[derive(Debug, serde::Serialize)]
+pub struct FitFigures {
+    /// The minimised cost of eq. (11).
+    pub cost_eq11: f64,
+    /// RMS of the log-magnitude error of the fit at the lines.
+    pub rms_log_error: f64,
+    /// Levenberg–Marquardt iterations.
+    pub iterations: usize,
+    /// How the Levenberg–Marquardt fit ended (`models::identification::LmStatus`; anything
+    /// but convergence deserves a look at `lines`).
+    pub status: LmStatus,
+    /// The fit's starting point.
+    pub start: FitStart,
+}
+
 /// Identified poles and zeros against the emulator's configured mount mode.
 #[derive(Debug, serde::Serialize)]
 pub struct MountComparison {
+    /// The emulator's mount mode of this axis.
     pub configured: plant::MountMode,
     /// The configured mount's own f/f^e in eq. (10) form (`plant::MountMode::
     /// specific_force_response`: a single spring and damper, rigid arm).
     pub configured_coefficients: OmCoefficients,
     /// Its zeros (one real zero at ω/(2ζ)) and poles, classified as the identified ones.
     pub configured_zeros: IdentifiedFactor,
+    /// See `configured_zeros`.
     pub configured_poles: IdentifiedFactor,
+    /// Identified over configured pole frequency, minus 1 (None: poles not a complex pair).
     pub pole_omega_relative: Option<f64>,
+    /// Identified minus configured pole damping.
     pub pole_zeta_absolute: Option<f64>,
     /// Identified vs configured zero frequency when both are one real zero, or both a pair.
     pub zero_omega_relative: Option<f64>,
@@ -105,9 +139,13 @@ pub struct MountComparison {
 pub struct AxisErrors {
     /// Identified vs configured OM (`--truth`; closed loop: Table 2 as corrected unless given).
     /// `None` where the identified factor is not a complex pair.
+    /// Poles: identified over configured ω, minus 1.
     pub pole_omega_relative: Option<f64>,
+    /// Poles: identified minus configured ζ.
     pub pole_zeta_absolute: Option<f64>,
+    /// Zeros: identified over configured ω̄, minus 1.
     pub zero_omega_relative: Option<f64>,
+    /// Zeros: identified minus configured ζ̄.
     pub zero_zeta_absolute: Option<f64>,
     /// Poles and zeros both complex pairs with |Δω|/ω ≤ 5 % and |Δζ| ≤ 0.03 (issue 18's
     /// criterion).
@@ -231,11 +269,13 @@ pub fn axis_report(
         zeros: om.fit.zeros(),
         poles: om.fit.poles(),
         low_frequency_shift_s: c.a1 - c.b1,
-        cost_eq11: om.fit.cost,
-        rms_log_error: om.fit.rms_log_error,
-        iterations: om.fit.iterations,
-        status: om.fit.status,
-        start: om.fit.start,
+        fit: FitFigures {
+            cost_eq11: om.fit.cost,
+            rms_log_error: om.fit.rms_log_error,
+            iterations: om.fit.iterations,
+            status: om.fit.status,
+            start: om.fit.start,
+        },
         periods: om.estimate.periods,
         lines: om.estimate.lines.clone(),
         configured,

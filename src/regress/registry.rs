@@ -45,6 +45,23 @@ fn mpmca_doublet_overlay(
     )
 }
 
+/// A fast MPMCA scenario on the lateral doublet whose solver fails with `fault`.
+fn solver_fault(
+    name: &str,
+    summary: &str,
+    fault: SolverFault,
+    expect: Expectation,
+) -> RegressScenario {
+    RegressScenario {
+        name: name.into(),
+        summary: summary.into(),
+        fast: true,
+        overlay: mpmca_doublet_overlay(name, "fy", 1.2, 1.0, 0.4),
+        kind: RegressKind::SolverFault(vec![fault]),
+        expect,
+    }
+}
+
 fn both_ways(i: Impairments) -> PairFault {
     PairFault {
         to_controller: i.clone(),
@@ -297,31 +314,27 @@ pub fn regress_registry(fixtures: &Path) -> Vec<RegressScenario> {
             ..Expectation::default()
         },
     });
-    out.push(RegressScenario {
-        name: "solver-timeout".into(),
-        summary: "MPMCA, solves 40–42 run out of time (shifted plan, then recovery)".into(),
-        fast: true,
-        overlay: mpmca_doublet_overlay("solver-timeout", "fy", 1.2, 1.0, 0.4),
-        kind: RegressKind::SolverFault(vec![SolverFault {
+    out.push(solver_fault(
+        "solver-timeout",
+        "MPMCA, solves 40–42 run out of time (shifted plan, then recovery)",
+        SolverFault {
             cycles: 40..43,
             status: SolveStatus::OutOfTime,
-        }]),
-        expect: Expectation {
+        },
+        Expectation {
             stop: Some(false),
             shifted_plan_min: Some(3),
             ..Expectation::default()
         },
-    });
-    out.push(RegressScenario {
-        name: "solver-failure".into(),
-        summary: "MPMCA, solves 40–59 return NaN (shifted plan 5 cycles, then braking)".into(),
-        fast: true,
-        overlay: mpmca_doublet_overlay("solver-failure", "fy", 1.2, 1.0, 0.4),
-        kind: RegressKind::SolverFault(vec![SolverFault {
+    ));
+    out.push(solver_fault(
+        "solver-failure",
+        "MPMCA, solves 40–59 return NaN (shifted plan 5 cycles, then braking)",
+        SolverFault {
             cycles: 40..60,
             status: SolveStatus::NonFinite,
-        }]),
-        expect: Expectation {
+        },
+        Expectation {
             stop: Some(false),
             shifted_plan_min: Some(1),
             braking_min: Some(1),
@@ -332,7 +345,7 @@ pub fn regress_registry(fixtures: &Path) -> Vec<RegressScenario> {
             }),
             ..Expectation::default()
         },
-    });
+    ));
     out.push(RegressScenario {
         name: "late-replies-hover".into(),
         summary: "MPMCA, gusty hover (PMP), 2.5 s: 5 bursts of 1–3 late replies, then the \

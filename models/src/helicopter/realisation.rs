@@ -1,7 +1,7 @@
 //! Builds the default model: one state-space realisation of all on-axis transfer functions.
 
 use super::{HelicopterModel, OnAxisTransferFunctions, OUTPUT_NAMES};
-use crate::lti::{canonical_output_row, LtiError, Polynomial, StateSpace};
+use crate::lti::{canonical_output_row, LtiError, Polynomial, StateSpace, TransferFunction};
 use nalgebra::DMatrix;
 
 /// One input's block: a shared denominator in controllable canonical form, and the outputs it
@@ -15,6 +15,40 @@ struct Block {
     integrator: Option<(&'static str, &'static str)>,
 }
 
+/// A cyclic axis (δp longitudinal, δr lateral): the attitude and its rate, the velocity and its
+/// derivative (the acceleration), and the position integrating the velocity.
+struct CyclicAxis<'a> {
+    prefix: &'static str,
+    input: usize,
+    /// Attitude name, rate name, attitude transfer function (its denominator is the block's).
+    attitude: (&'static str, &'static str, &'a TransferFunction),
+    /// Velocity name, acceleration name, velocity numerator over that denominator.
+    velocity: (&'static str, &'static str, Polynomial),
+    /// Position state, ẋ = velocity.
+    position: &'static str,
+}
+
+impl CyclicAxis<'_> {
+    /// The block, `s` the Laplace variable as a polynomial.
+    fn block(self, s: &Polynomial) -> Block {
+        let (attitude, rate, tf) = self.attitude;
+        let (velocity, acceleration, v) = self.velocity;
+        let angle = tf.num().clone();
+        Block {
+            prefix: self.prefix,
+            input: self.input,
+            den: tf.den().clone(),
+            outputs: vec![
+                (attitude, angle.clone()),
+                (rate, s * &angle),
+                (velocity, v.clone()),
+                (acceleration, s * &v),
+            ],
+            integrator: Some((self.position, velocity)),
+        }
+    }
+}
+
 /// The realisation of the on-axis transfer functions `tfs` (normally the defaults):
 /// - δp → θ (24), q = sθ, u = (22)·(24), ax = su, plus a state x with ẋ = u;
 /// - δr → φ, p = sφ, v, ay = sv (the lateral stand-in), plus a state y with ẏ = v;
@@ -25,37 +59,25 @@ struct Block {
 /// block's internal variable), so the realisation is minimal per input and block-diagonal.
 pub fn on_axis_realisation(tfs: &OnAxisTransferFunctions) -> Result<HelicopterModel, LtiError> {
     let s = Polynomial::new(vec![1.0, 0.0]);
-    let theta = tfs.pitch_from_cyclic.num().clone();
-    let u = tfs.forward_velocity_from_cyclic().num().clone();
-    let phi = tfs.roll_from_cyclic.num().clone();
-    let v = tfs.lateral_velocity_from_cyclic().num().clone();
     let psi = tfs.heading_from_pedals.num().clone();
     let h = tfs.height_from_collective.num().clone();
     let blocks = [
-        Block {
+        CyclicAxis {
             prefix: "lon",
             input: 1,
-            den: tfs.pitch_from_cyclic.den().clone(),
-            outputs: vec![
-                ("theta", theta.clone()),
-                ("q", &s * &theta),
-                ("u", u.clone()),
-                ("ax", &s * &u),
-            ],
-            integrator: Some(("x", "u")),
-        },
-        Block {
+            attitude: ("theta", "q", &tfs.pitch_from_cyclic),
+            velocity: ("u", "ax", tfs.forward_velocity_from_cyclic().num().clone()),
+            position: "x",
+        }
+        .block(&s),
+        CyclicAxis {
             prefix: "lat",
             input: 0,
-            den: tfs.roll_from_cyclic.den().clone(),
-            outputs: vec![
-                ("phi", phi.clone()),
-                ("p", &s * &phi),
-                ("v", v.clone()),
-                ("ay", &s * &v),
-            ],
-            integrator: Some(("y", "v")),
-        },
+            attitude: ("phi", "p", &tfs.roll_from_cyclic),
+            velocity: ("v", "ay", tfs.lateral_velocity_from_cyclic().num().clone()),
+            position: "y",
+        }
+        .block(&s),
         Block {
             prefix: "yaw",
             input: 2,
