@@ -15,7 +15,6 @@ pub mod dims;
 pub mod grid;
 pub mod oscillation_model;
 pub mod output_model;
-pub mod prediction;
 pub mod qp;
 pub mod qp_builder;
 pub mod riccati;

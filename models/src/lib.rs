@@ -1,5 +1,6 @@
 //! models crate: pure-math models of cuebench (LTI toolkit, R44 hover helicopter, pilot model,
-//! oscillation model, EDP, CMS kinematics). No I/O, no clocks: see
+//! oscillation model, the vehicle's predictors PMP and EDP, CMS kinematics). No I/O, no
+//! clocks: see
 //! ARCHITECTURE.md.
 
 #![warn(missing_docs)]
@@ -12,3 +13,4 @@ pub mod edp;
 pub mod identification;
 pub mod oscillation;
 pub mod pilot;
+pub mod prediction;

@@ -1,8 +1,8 @@
 //! The typed sections of a scenario other than `[vehicle]` (which lives with the vehicle).
 
-use controller::prediction::{EdpSettings, PmpSettings};
 use controller::washout::CwaSettings;
 use controller::SolverSettings;
+use models::prediction::{EdpSettings, PmpSettings};
 use serde::Deserialize;
 
 /// Which predictor produces ŷp.

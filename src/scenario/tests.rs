@@ -49,14 +49,8 @@ fn embedded_settings_equal_the_types_documented_defaults() {
         s.controller.cwa,
         controller::washout::CwaSettings::default()
     );
-    assert_eq!(
-        s.prediction.edp,
-        controller::prediction::EdpSettings::default()
-    );
-    assert_eq!(
-        s.prediction.pmp,
-        controller::prediction::PmpSettings::default()
-    );
+    assert_eq!(s.prediction.edp, models::prediction::EdpSettings::default());
+    assert_eq!(s.prediction.pmp, models::prediction::PmpSettings::default());
 }
 
 #[test]

@@ -2,12 +2,12 @@
 //! source, or a direct excitation; once per control cycle (12 ms) it produces the reference ŷ
 //! and the prediction ŷp (N × 6) for the reference channel.
 
-use controller::prediction::{ExponentialDecayPrediction, PilotModelPrediction};
 use models::helicopter::{
     default_model, head_reference, ControlInputs, HelicopterState, HelicopterStepper,
     HelicopterStepperSettings,
 };
 use models::pilot::PilotParameters;
+use models::prediction::{ExponentialDecayPrediction, PilotModelPrediction};
 
 use super::excitation::{Excitation, SumOfSines};
 use super::recorded_inputs::RecordedInputs;

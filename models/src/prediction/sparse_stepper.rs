@@ -1,7 +1,7 @@
 //! A sparse copy of a discrete helicopter model for the prediction simulation's hot loop.
 
-use models::helicopter::{ControlInputs, HelicopterOutputs, HelicopterStepper};
-use models::lti::DiscreteStateSpace;
+use crate::helicopter::{ControlInputs, HelicopterOutputs, HelicopterStepper};
+use crate::lti::DiscreteStateSpace;
 
 /// One non-zero matrix entry.
 #[derive(Debug, Clone, Copy, PartialEq)]

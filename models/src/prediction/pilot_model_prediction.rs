@@ -1,11 +1,11 @@
 //! Pilot-model prediction (PMP), paper section 5.2.2 and Fig. 7.
 
-use models::helicopter::{
+use crate::helicopter::{
     head_reference, ControlInputs, HelicopterModel, HelicopterOutputs, HelicopterState,
     HelicopterStepper, HelicopterStepperSettings,
 };
-use models::lti::LtiError;
-use models::pilot::{PilotModel, PilotParameters, PilotSettings, PilotState};
+use crate::lti::LtiError;
+use crate::pilot::{PilotModel, PilotParameters, PilotSettings, PilotState};
 
 use super::prediction_settings::{InputOffset, PmpSettings};
 use super::sparse_stepper::SparseStepper;

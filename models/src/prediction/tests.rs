@@ -1,11 +1,11 @@
 //! PMP: continuity, exactness with an exact pilot, the role of δd.
 
 use super::*;
-use models::helicopter::{
+use crate::helicopter::{
     default_model, head_reference, ControlInputs, HelicopterModel, HelicopterOutputs,
     HelicopterState, HelicopterStepper, HelicopterStepperSettings,
 };
-use models::pilot::{PilotModel, PilotParameters, PilotSettings};
+use crate::pilot::{PilotModel, PilotParameters, PilotSettings};
 
 const N: usize = 409;
 
