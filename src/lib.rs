@@ -1,6 +1,7 @@
 //! The `cuebench` library: what the binary's subcommands, the end-to-end tests and the
 //! benchmarks share (scenarios, the vehicle simulation, metrics, run folders).
 
+pub mod analysis;
 pub mod bench;
 pub mod closed_loop_experiments;
 pub mod fixture_path;

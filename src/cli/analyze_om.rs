@@ -1,8 +1,8 @@
 //! `cuebench analyze om`: the oscillation model per axis (paper Table 2 as corrected in
 //! DESIGN.md §4): poles and zeros as [ζ, ω], DC gain, and the ZOH-discretised matrices at --dt.
 
-use anyhow::Context;
-use models::oscillation::{OscillationModel, SecondOrder};
+use cuebench::analysis::om_discretisation::om_axis_reports;
+use models::oscillation::SecondOrder;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -14,54 +14,8 @@ pub struct Args {
     dt: f64,
 }
 
-#[derive(serde::Serialize)]
-struct AxisReport {
-    axis: &'static str,
-    poles: Vec<SecondOrder>,
-    zeros: Vec<SecondOrder>,
-    dc_gain: f64,
-    dt_s: f64,
-    phi: Vec<Vec<f64>>,
-    gamma: Vec<Vec<f64>>,
-    c: Vec<Vec<f64>>,
-    d: Vec<Vec<f64>>,
-    discrete_dc_gain: f64,
-    discrete_num_z: Vec<f64>,
-    discrete_den_z: Vec<f64>,
-}
-
-fn rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
-    m.row_iter().map(|r| r.iter().copied().collect()).collect()
-}
-
 pub fn run(args: Args) -> anyhow::Result<()> {
-    if !(args.dt.is_finite() && args.dt > 0.0) {
-        anyhow::bail!("--dt must be a positive number of seconds, got {}", args.dt);
-    }
-    let om = OscillationModel::default();
-    let mut reports = Vec::new();
-    for (name, axis) in [("x", &om.x), ("y", &om.y), ("z", &om.z)] {
-        let d = axis
-            .discretize(args.dt)
-            .with_context(|| format!("discretising axis {name}"))?;
-        let s = d.system();
-        let tf = d.to_transfer_function(0, 0)?;
-        let lead = tf.den().leading();
-        reports.push(AxisReport {
-            axis: name,
-            poles: axis.pole_pairs()?,
-            zeros: axis.zero_pairs()?,
-            dc_gain: axis.dc_gain()?,
-            dt_s: args.dt,
-            phi: rows(s.a()),
-            gamma: rows(s.b()),
-            c: rows(s.c()),
-            d: rows(s.d()),
-            discrete_dc_gain: d.dc_gain()?[(0, 0)],
-            discrete_num_z: tf.num().coefficients().iter().map(|c| c / lead).collect(),
-            discrete_den_z: tf.den().coefficients().iter().map(|c| c / lead).collect(),
-        });
-    }
+    let reports = om_axis_reports(args.dt)?;
     if args.json {
         println!("{}", cuebench::json_output::to_text(&reports, None)?);
         return Ok(());

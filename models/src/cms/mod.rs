@@ -1,6 +1,12 @@
 //! CMS kinematics (DESIGN.md section 4): the URDF model of rail + six-axis arm + cabin axis +
 //! cabin, forward kinematics of the head frame, the output function y = [f; ω] of eq. (6) and
 //! its exact Jacobians, and the axis limits.
+//!
+//! Files: `frames.rs` (URDF→W, a rotation by π about x; `gravity_w()`), `model.rs` (`CmsModel`,
+//! joint, link and axis names `AXIS_KEYS`), `urdf_loader.rs` + `error.rs`, `limits.rs`,
+//! `chain.rs`, `forward_kinematics.rs`, `point_kinematics.rs`, `output.rs` (y), `jacobians.rs`
+//! (exact ∂y/∂q, ∂y/∂q̇, ∂y/∂q̈ in O(n)), `cms_kinematics.rs` (`Cms`, `DEFAULT_URDF`,
+//! `DEFAULT_LIMITS`, `NEUTRAL_POSE`); tests in `tests/`.
 
 #![warn(missing_docs)]
 

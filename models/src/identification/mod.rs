@@ -13,6 +13,12 @@
 //! let input = IdentificationInput::for_design(&design, lead_in, &f_ref, &f_exp, &f_meas);
 //! let om = identify_axis(&input)?;           // om.fit.axis is [ζ̄, ω̄]/[ζ, ω]
 //! ```
+//!
+//! Files: `multisine.rs` (lines on FFT bins, phases from SplitMix64), `bla.rs` (eq. (9)),
+//! `fit.rs` + `levenberg_marquardt.rs` (eq. (11) fit of eq. (10), `LmStatus`),
+//! `fit_uncertainty.rs` (σ²(JᵀJ)⁻¹), `identified_factor.rs` (a fitted factor as complex pair,
+//! two real, one real or no root), `om_coefficients.rs` (eq. (10) ↔ (12)), `identify.rs`,
+//! `synthetic.rs`, `period.rs`, `split_mix.rs`, `error.rs`.
 
 mod bla;
 mod error;

@@ -5,6 +5,12 @@
 //! Conventions: continuous time in seconds, frequencies in rad/s, phases in degrees where a
 //! name says `_deg`, otherwise radians. Polynomials list coefficients highest power first (as
 //! numpy and the oracle files do).
+//!
+//! Files: `polynomial.rs`, `transfer_function.rs` (`N/D·e^{−sτ}`), `state_space.rs`
+//! (controllable canonical form, SS→TF), `matrix_exponential.rs`, `discrete_state_space.rs`
+//! (exact ZOH, Tustin, allocation-free `step`), `delay_line.rs`, `delayed_siso.rs` (exact ZOH of
+//! `G(s)e^{−sτ}`, fractional delays too), `frequency_response.rs`, `margins.rs`, `nyquist.rs`
+//! (closed-loop RHP poles with exact delays), `error.rs`.
 
 mod delay_line;
 mod delayed_siso;
