@@ -108,7 +108,7 @@ impl CueingClient {
             budget: Some(_),
         } = &mut self.controller
         {
-            let rest = OutputVector::from_column_slice(&REST);
+            let rest = OutputVector::from_column_slice(&REST_REFERENCE);
             mpmca
                 .warm_up(start, rest, WARM_UP_SOLVES, &self.clock)
                 .map_err(|e| format!("MPMCA warm-up: {e}"))?;
@@ -128,11 +128,13 @@ impl CueingClient {
     }
 }
 
-/// Solves of [`CueingClient::warm_up`]: the first converges from the cold plan, the next
-/// ones from a warm start, as the session's first cycle will.
-const WARM_UP_SOLVES: usize = 3;
+/// Solves of [`CueingClient::warm_up`] (and of `bench mpc`'s): the first converges from the
+/// cold plan, the next ones from a warm start, as the session's first cycle will.
+pub const WARM_UP_SOLVES: usize = 3;
 
-const REST: [f64; 6] = [0.0, 0.0, models::helicopter::GRAVITY, 0.0, 0.0, 0.0];
+/// The reference at rest, ŷ = [0, 0, g, 0, 0, 0] (m/s², rad/s, head frame H): what the
+/// warm-up solves track.
+pub const REST_REFERENCE: [f64; 6] = [0.0, 0.0, models::helicopter::GRAVITY, 0.0, 0.0, 0.0];
 
 impl MotionClient for CueingClient {
     fn on_state(
@@ -143,7 +145,7 @@ impl MotionClient for CueingClient {
         let measured = AxisVector::from_column_slice(&message.state.position_actual);
         let start = *self.start.get_or_insert(measured);
         let (plant_setpoint, _) = self.setpoint.on_state(message);
-        let current = reference.map_or(REST, |r| r.current);
+        let current = reference.map_or(REST_REFERENCE, |r| r.current);
         // The prediction: the sent samples, held at the last one (or at the current value)
         // where the vehicle sent fewer than the controller's horizon.
         let mut last = OutputVector::from_column_slice(&current);
