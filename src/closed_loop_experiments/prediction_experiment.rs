@@ -217,6 +217,19 @@ fn channels(v: &ChannelValues) -> [f64; 6] {
     [v.fx, v.fy, v.fz, v.wx, v.wy, v.wz]
 }
 
+/// The CSV cells `predictor,alpha` (alpha empty for PMP).
+fn predictor_cells(p: Predictor) -> String {
+    match p {
+        Predictor::Pmp => "pmp,".to_string(),
+        Predictor::Edp { alpha } => format!("edp,{alpha:.6}"),
+    }
+}
+
+/// The CSV cells `e_fx,…,e_wz` of eq. (28) per channel.
+fn e_cells(e: &ChannelValues) -> String {
+    channels(e).map(|x| format!("{x:.6e}")).join(",")
+}
+
 /// The scenario of one session: the embedded default hover replayed from `trial_file`, for
 /// `duration` s, with `predictor`.
 pub fn prediction_scenario(trial_file: &Path, duration: f64, predictor: Predictor) -> Scenario {
@@ -371,21 +384,12 @@ impl PredictionReport {
             STEP_COLUMNS
         );
         for m in &self.means {
-            let (name, alpha) = match m.predictor {
-                Predictor::Pmp => ("pmp", String::new()),
-                Predictor::Edp { alpha } => ("edp", format!("{alpha:.6}")),
-            };
-            let e = &m.e;
             s += &format!(
-                "{name},{alpha},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{}\n",
+                "{},{},{:.6e},{},{}\n",
+                predictor_cells(m.predictor),
                 m.trials,
                 m.j_y,
-                e.fx,
-                e.fy,
-                e.fz,
-                e.wx,
-                e.wy,
-                e.wz,
+                e_cells(&m.e),
                 step_cells(m.j_y_step, m.e_per_sample_step.as_ref())
             );
         }
@@ -400,21 +404,12 @@ impl PredictionReport {
             STEP_COLUMNS
         );
         for r in &self.sessions {
-            let (name, alpha) = match r.predictor {
-                Predictor::Pmp => ("pmp", String::new()),
-                Predictor::Edp { alpha } => ("edp", format!("{alpha:.6}")),
-            };
-            let e = &r.e;
             s += &format!(
-                "{},{name},{alpha},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.3},{},{}\n",
+                "{},{},{:.6e},{},{:.3},{},{}\n",
                 r.trial,
+                predictor_cells(r.predictor),
                 r.j_y,
-                e.fx,
-                e.fy,
-                e.fz,
-                e.wx,
-                e.wy,
-                e.wz,
+                e_cells(&r.e),
                 r.wall_time_s,
                 r.cycles,
                 step_cells(r.j_y_step, r.e_per_sample_step.as_ref())
