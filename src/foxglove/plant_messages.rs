@@ -63,23 +63,23 @@ impl PlantMessages {
             out.push(Sample::json(
                 topic::LOG,
                 ns,
-                &log_message(ns, level, "plant", text),
+                log_message(ns, level, "plant", text),
             ));
         };
         if let Some((tree, every)) = &mut self.frames {
             if self.count.is_multiple_of(*every) {
-                out.push(Sample::json(topic::TF_STATIC, ns, &tree.fixed(ns)));
+                out.push(Sample::json(topic::TF_STATIC, ns, tree.fixed(ns)));
                 out.push(Sample::json(
                     topic::SCENE,
                     ns,
-                    &scene_update(tree.cms().model(), ns),
+                    scene_update(tree.cms().model(), ns),
                 ));
             }
             if r.position_measured.iter().all(|v| v.is_finite()) {
                 out.push(Sample::json(
                     topic::TF,
                     ns,
-                    &tree.moving(&r.position_measured, ns),
+                    tree.moving(&r.position_measured, ns),
                 ));
             }
         }
@@ -89,7 +89,7 @@ impl PlantMessages {
         out.push(Sample::json(
             topic::PLANT_STATE,
             ns,
-            &json!({
+            json!({
                 "cycle": r.cycle,
                 "status": status_name(r.status),
                 "velocity_measured": axis_vector(&v),

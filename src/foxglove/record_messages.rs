@@ -73,21 +73,21 @@ impl RecordMessages {
             out.push(Sample::json(
                 topic::LOG,
                 ns,
-                &log_message(ns, LogLevel::Info, "session", &self.started),
+                log_message(ns, LogLevel::Info, "session", &self.started),
             ));
         }
         if self.count.is_multiple_of(self.scene_every) {
-            out.push(Sample::json(topic::TF_STATIC, ns, &self.frames.fixed(ns)));
+            out.push(Sample::json(topic::TF_STATIC, ns, self.frames.fixed(ns)));
             out.push(Sample::json(
                 topic::SCENE,
                 ns,
-                &scene_update(self.frames.cms().model(), ns),
+                scene_update(self.frames.cms().model(), ns),
             ));
         }
         self.count += 1;
         if r.position_measured.iter().all(|v| v.is_finite()) {
             let q = AxisVector::from(r.position_measured);
-            out.push(Sample::json(topic::TF, ns, &self.frames.moving(&q, ns)));
+            out.push(Sample::json(topic::TF, ns, self.frames.moving(&q, ns)));
         }
         let mut cueing = serde_json::Map::new();
         for (c, name) in CUEING_CHANNELS.iter().enumerate() {
@@ -102,11 +102,11 @@ impl RecordMessages {
                 }),
             );
         }
-        out.push(Sample::json(topic::CUEING, ns, &Value::Object(cueing)));
+        out.push(Sample::json(topic::CUEING, ns, Value::Object(cueing)));
         out.push(Sample::json(
             topic::AXES,
             ns,
-            &json!({
+            json!({
                 "position_setpoint": axis_vector(&r.position_setpoint),
                 "velocity_setpoint": axis_vector(&r.velocity_setpoint),
                 "acceleration_setpoint": axis_vector(&r.acceleration_setpoint),
@@ -117,17 +117,17 @@ impl RecordMessages {
         out.push(Sample::json(
             topic::VEHICLE_VELOCITY,
             ns,
-            &json!({"u": u, "v": v, "w": w}),
+            json!({"u": u, "v": v, "w": w}),
         ));
         out.push(Sample::json(
             topic::SOLVER,
             ns,
-            &json!({"status": r.solver_status, "time_s": r.solver_time}),
+            json!({"status": r.solver_status, "time_s": r.solver_time}),
         ));
         out.push(Sample::json(
             topic::PROTOCOL,
             ns,
-            &json!({"late_count": r.late_count, "deadline_misses": r.deadline_misses}),
+            json!({"late_count": r.late_count, "deadline_misses": r.deadline_misses}),
         ));
         if self.last_status != Some(r.solver_status) {
             let text = match self.last_status {
@@ -137,7 +137,7 @@ impl RecordMessages {
             out.push(Sample::json(
                 topic::LOG,
                 ns,
-                &log_message(ns, status_level(r.solver_status), "controller", &text),
+                log_message(ns, status_level(r.solver_status), "controller", &text),
             ));
             self.last_status = Some(r.solver_status);
         }
@@ -156,7 +156,7 @@ impl RecordMessages {
                 out.push(Sample::json(
                     topic::LOG,
                     ns,
-                    &log_message(ns, LogLevel::Warning, "protocol", &text),
+                    log_message(ns, LogLevel::Warning, "protocol", &text),
                 ));
                 (*before, *at) = (now, Some(count));
             }

@@ -69,8 +69,7 @@ impl Sample {
     /// A sample of `topic` at `log_time_ns` holding `value` as JSON text, its numbers rounded
     /// to [`SIGNIFICANT_DIGITS`] (NaN and infinities become `null`, as JSON has no such
     /// numbers).
-    pub fn json(topic: Topic, log_time_ns: u64, value: &serde_json::Value) -> Sample {
-        let mut value = value.clone();
+    pub fn json(topic: Topic, log_time_ns: u64, mut value: serde_json::Value) -> Sample {
         round_numbers(&mut value);
         Sample {
             topic,
@@ -96,7 +95,7 @@ mod tests {
         let s = Sample::json(
             Topic(0),
             1,
-            &serde_json::json!({"a": 4.449_694_280_919_068_5, "n": 123_456_789_u64, "v": [1.0, 2.5e-12]}),
+            serde_json::json!({"a": 4.449_694_280_919_068_5, "n": 123_456_789_u64, "v": [1.0, 2.5e-12]}),
         );
         assert_eq!(
             String::from_utf8(s.payload).unwrap(),
