@@ -29,6 +29,18 @@ pub fn envelope(value: Value, folder: Option<&Path>) -> Value {
     Value::Object(object)
 }
 
+/// Per-axis values as an object keyed by axis (`models::cms::AXIS_KEYS`: `rail`, `a1`…`a6`,
+/// `cabin`), the one layout of axis vectors in JSON (`summary.json`, `recording.mcap`'s
+/// `cuebench.AxisVector`); NaN becomes `null`.
+pub fn per_axis(values: &[f64]) -> Value {
+    models::cms::AXIS_KEYS
+        .iter()
+        .zip(values)
+        .map(|(k, v)| ((*k).to_string(), serde_json::json!(v)))
+        .collect::<serde_json::Map<_, _>>()
+        .into()
+}
+
 /// `value` serialised, in the envelope, pretty-printed: what a `--json` prints.
 pub fn to_text<T: serde::Serialize>(value: &T, folder: Option<&Path>) -> anyhow::Result<String> {
     Ok(serde_json::to_string_pretty(&envelope(

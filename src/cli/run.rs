@@ -205,16 +205,6 @@ fn run_info(scenario: &cuebench::scenario::Scenario, result: &SessionResult) -> 
     }
 }
 
-/// Per-axis values as an object keyed by axis (`rail`, `a1`…`a6`, `cabin`).
-fn per_axis(values: &[f64]) -> serde_json::Value {
-    models::cms::AXIS_KEYS
-        .iter()
-        .zip(values)
-        .map(|(k, v)| ((*k).to_string(), serde_json::json!(v)))
-        .collect::<serde_json::Map<_, _>>()
-        .into()
-}
-
 /// Writes recording, summary and plots; returns the summary and its JSON (with the plant and
 /// protocol figures).
 pub fn write_outputs(
@@ -236,9 +226,9 @@ pub fn write_outputs(
     let node = &result.plant_node;
     json["plant"] = serde_json::json!({
         "clearance_min_m": p.clearance_min_m,
-        "velocity_usage_max": per_axis(&p.velocity_usage_max),
-        "acceleration_usage_max": per_axis(&p.acceleration_usage_max),
-        "position_excess_max": per_axis(&p.position_excess_max),
+        "velocity_usage_max": cuebench::json_output::per_axis(&p.velocity_usage_max),
+        "acceleration_usage_max": cuebench::json_output::per_axis(&p.acceleration_usage_max),
+        "position_excess_max": cuebench::json_output::per_axis(&p.position_excess_max),
         "stop": p.stop.as_ref().map(|s| serde_json::json!({
             "cycle": s.cycle,
             "reason": s.reason.to_string(),

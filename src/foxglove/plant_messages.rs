@@ -10,10 +10,10 @@ use serde_json::json;
 
 use super::foxglove_schemas::{log_message, LogLevel};
 use super::frame_tree::{display_round, FrameTree};
-use super::record_messages::axis_vector;
 use super::sample::{seconds_to_ns, Sample};
 use super::scene::scene_update;
 use super::topics::topic;
+use crate::json_output::per_axis;
 
 fn status_name(s: PlantStatus) -> &'static str {
     match s {
@@ -92,7 +92,7 @@ impl PlantMessages {
             json!({
                 "cycle": r.cycle,
                 "status": status_name(r.status),
-                "velocity_measured": axis_vector(&v),
+                "velocity_measured": per_axis(&v),
                 "clearance_min_m": display_round(r.clearance_min_m),
                 "missing_cycles": r.missing_cycles,
                 "mount_deflection": {"x": d[0], "y": d[1], "z": d[2], "roll": d[3], "pitch": d[4], "yaw": d[5]},

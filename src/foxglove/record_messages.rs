@@ -3,7 +3,7 @@
 //! the robot's frames from the measured axis positions, and log lines for solver-status
 //! changes and new late replies or missed deadlines.
 
-use models::cms::{AxisVector, Cms, AXIS_KEYS};
+use models::cms::{AxisVector, Cms};
 use serde_json::{json, Value};
 
 use super::foxglove_schemas::{log_message, LogLevel};
@@ -11,16 +11,8 @@ use super::frame_tree::FrameTree;
 use super::sample::{seconds_to_ns, Sample};
 use super::scene::scene_update;
 use super::topics::{topic, CUEING_CHANNELS};
+use crate::json_output::per_axis;
 use crate::run_folder::CycleRecord;
-
-/// `cuebench.AxisVector` of `v`, keyed by `models::cms::AXIS_KEYS`.
-pub fn axis_vector(v: &[f64; 8]) -> Value {
-    let mut m = serde_json::Map::new();
-    for (k, x) in AXIS_KEYS.iter().zip(v) {
-        m.insert((*k).into(), json!(x));
-    }
-    Value::Object(m)
-}
 
 /// The level a solver status is logged at: converged (MPMCA) and cwa are normal; an unfinished
 /// solve or a fallback plan is a warning; a braking plan or a failed problem an error.
@@ -107,10 +99,10 @@ impl RecordMessages {
             topic::AXES,
             ns,
             json!({
-                "position_setpoint": axis_vector(&r.position_setpoint),
-                "velocity_setpoint": axis_vector(&r.velocity_setpoint),
-                "acceleration_setpoint": axis_vector(&r.acceleration_setpoint),
-                "position_measured": axis_vector(&r.position_measured),
+                "position_setpoint": per_axis(&r.position_setpoint),
+                "velocity_setpoint": per_axis(&r.velocity_setpoint),
+                "acceleration_setpoint": per_axis(&r.acceleration_setpoint),
+                "position_measured": per_axis(&r.position_measured),
             }),
         ));
         let [u, v, w] = r.vehicle_velocity;
