@@ -211,6 +211,15 @@ fn remote_settings(args: &Args) -> anyhow::Result<Option<RemoteSettings>> {
     }))
 }
 
+/// "within" or "outside" a criterion, for the table.
+fn verdict(within: bool) -> &'static str {
+    if within {
+        "within"
+    } else {
+        "outside"
+    }
+}
+
 fn print_table(r: &IdentifyReport) {
     println!(
         "{}: dt {} s, {} samples, period {} samples ({:.2} s), lead-in {} samples",
@@ -268,11 +277,7 @@ fn print_table(r: &IdentifyReport) {
                 m.configured_zeros.describe(),
                 pct(m.pole_omega_relative),
                 abs(m.pole_zeta_absolute),
-                if m.within_criterion {
-                    "within"
-                } else {
-                    "outside"
-                },
+                verdict(m.within_criterion),
                 pct(m.zero_omega_relative)
             );
         }
@@ -284,11 +289,7 @@ fn print_table(r: &IdentifyReport) {
                 abs(e.pole_zeta_absolute),
                 pct(e.zero_omega_relative),
                 abs(e.zero_zeta_absolute),
-                if e.within_criterion {
-                    "within"
-                } else {
-                    "outside"
-                }
+                verdict(e.within_criterion)
             );
         }
     }
