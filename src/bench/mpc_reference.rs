@@ -4,6 +4,7 @@
 
 use controller::dims::OutputVector;
 
+use crate::nodes::cueing_client::REST_REFERENCE;
 use crate::scenario::resolve;
 use crate::vehicle::Vehicle;
 
@@ -11,7 +12,7 @@ use crate::vehicle::Vehicle;
 /// [0, 0, 9.81, 0, 0, 0] plus, per channel j, `amplitude`·amp_j·(½·three sines + a ±1 doublet of
 /// 1 s halves repeating every 8 + j s).
 pub fn synthetic_reference(t: f64, amplitude: f64) -> OutputVector {
-    let rest = [0.0, 0.0, 9.81, 0.0, 0.0, 0.0];
+    let rest = REST_REFERENCE;
     let amp = [0.6, 0.8, 0.5, 0.08, 0.08, 0.1];
     OutputVector::from_fn(|j, _| {
         let jf = j as f64;
