@@ -34,10 +34,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let stream = loop {
         match TcpStream::connect(&address) {
             Ok(s) => break s,
-            Err(e) if Instant::now() < give_up => {
-                let _ = e;
-                std::thread::sleep(Duration::from_millis(20));
-            }
+            Err(_) if Instant::now() < give_up => std::thread::sleep(Duration::from_millis(20)),
             Err(e) => return Err(format!("{address}: no live view within 60 s: {e}").into()),
         }
     };

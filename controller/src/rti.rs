@@ -384,8 +384,9 @@ impl<M: OutputModel> Mpmca<M> {
         }
     }
 
-    /// Prepare the first real-time cycle before the session starts: `solves` cycles at rest at `position` on the constant reference `reference` (typically the rest
-    /// reference ŷ = [0, 0, g, 0, 0, 0]), so the first budgeted solve starts from a converged
+    /// Prepare the first real-time cycle before the session starts: `solves` cycles at rest at
+    /// `position` on the constant reference `reference` (typically the rest reference
+    /// ŷ = [0, 0, g, 0, 0, 0]), so the first budgeted solve starts from a converged
     /// plan and multipliers, with the solver's storage touched and its timing estimates
     /// learnt, instead of from the cold initial plan (issue 21: cold first solves took 18–26
     /// ms against a 12 ms cycle and tripped the plant's missing-cycle guard). The OM estimate
