@@ -242,6 +242,9 @@ impl From<&models::oscillation::OscillationModel> for OscillationModelParameters
     }
 }
 
+/// Default of [`FallbackSettings::braking_ramp`] (s).
+pub const DEFAULT_BRAKING_RAMP: f64 = 0.5;
+
 /// Fallback behaviour on a failed solve (anything but converged).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -255,14 +258,17 @@ pub struct FallbackSettings {
     /// instead of the shifted previous plan, and follow it as the plan. Its dynamics hold
     /// exactly; its bounds hold up to the solver's current residual, and the safety filter
     /// keeps the applied step inside the limits and stoppable. A cycle that applies an iterate
-    /// does not count as failed. Default false (the paper's fallback chain).
+    /// does not count as failed. Default true: on a budget the iterate tracks the converged
+    /// controller where the shifted plan drifts into braking (`cuebench bench mpc`, issue 16's
+    /// closing note); false gives the paper's fallback chain (shifted plan, then braking).
     pub apply_iterate: bool,
     /// Jerk-limited braking (s): > 0 makes the braking plan move each axis's acceleration from
     /// the one applied last towards the braking curve at a jerk of at most a_max/`braking_ramp`
     /// (so a full braking deceleration is reached in this time), and ease it back to zero as
     /// the axis comes to rest, instead of switching to the braking acceleration (0.9·a_max on
     /// every moving axis) in one cycle. The position limits still get the deceleration they
-    /// need at once. 0 (default): the unramped braking plan.
+    /// need at once. Default 0.5 s: braking changes no set-point faster than a_max/0.5 s⁻¹,
+    /// below the jerk of the solved plans it replaces; 0: the unramped braking plan.
     pub braking_ramp: f64,
 }
 
@@ -270,8 +276,8 @@ impl Default for FallbackSettings {
     fn default() -> Self {
         Self {
             cycles_before_braking: 5,
-            apply_iterate: false,
-            braking_ramp: 0.0,
+            apply_iterate: true,
+            braking_ramp: DEFAULT_BRAKING_RAMP,
         }
     }
 }

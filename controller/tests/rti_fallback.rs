@@ -53,7 +53,9 @@ fn lateral_reference(t: f64) -> OutputVector {
 #[test]
 fn failures_follow_shifted_plan_then_brake() {
     let n = 30;
-    let config = common::config_with_horizon(n);
+    let mut config = common::config_with_horizon(n);
+    // The unramped braking plan (the default ramped one: the test below).
+    config.fallback.braking_ramp = 0.0;
     let neutral = common::neutral_axes(&config);
     let good = 60;
     let solver = FailingSolver {

@@ -67,12 +67,13 @@ pub struct Args {
     /// controller brakes (default: the controller's).
     #[arg(long)]
     pub cycles_before_braking: Option<usize>,
-    /// On a time-budget overrun apply the unfinished iterate (safety-filtered) instead of the
-    /// shifted plan (`[controller.mpmca.fallback] apply_iterate`).
-    #[arg(long)]
-    pub apply_iterate: bool,
+    /// On a time-budget overrun apply the unfinished iterate (safety-filtered; `true`) or the
+    /// shifted plan (`false`) (`[controller.mpmca.fallback] apply_iterate`; default: the
+    /// controller's).
+    #[arg(long, value_name = "BOOL")]
+    pub apply_iterate: Option<bool>,
     /// Jerk-limited braking plan reaching full braking in this time (s; 0: unramped;
-    /// `[controller.mpmca.fallback] braking_ramp`).
+    /// `[controller.mpmca.fallback] braking_ramp`; default: the controller's).
     #[arg(long = "braking-ramp-s", alias = "braking-ramp")]
     pub braking_ramp: Option<f64>,
     /// Weight of the real-time iteration's linearisation damping (0: undamped; default: the
@@ -144,7 +145,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(c) = args.cycles_before_braking {
         config.fallback.cycles_before_braking = c;
     }
-    config.fallback.apply_iterate |= args.apply_iterate;
+    if let Some(a) = args.apply_iterate {
+        config.fallback.apply_iterate = a;
+    }
     if let Some(r) = args.braking_ramp {
         config.fallback.braking_ramp = r;
     }

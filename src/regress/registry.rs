@@ -316,20 +316,20 @@ pub fn regress_registry(fixtures: &Path) -> Vec<RegressScenario> {
     });
     out.push(solver_fault(
         "solver-timeout",
-        "MPMCA, solves 40–42 run out of time (shifted plan, then recovery)",
+        "MPMCA, solves 40–42 run out of time (their iterates applied, then recovery)",
         SolverFault {
             cycles: 40..43,
             status: SolveStatus::OutOfTime,
         },
         Expectation {
             stop: Some(false),
-            shifted_plan_min: Some(3),
+            iterate_min: Some(3),
             ..Expectation::default()
         },
     ));
     out.push(solver_fault(
         "solver-failure",
-        "MPMCA, solves 40–59 return NaN (shifted plan 5 cycles, then braking)",
+        "MPMCA, solves 40–59 return NaN (shifted plan 5 cycles, then ramped braking)",
         SolverFault {
             cycles: 40..60,
             status: SolveStatus::NonFinite,
@@ -338,11 +338,6 @@ pub fn regress_registry(fixtures: &Path) -> Vec<RegressScenario> {
             stop: Some(false),
             shifted_plan_min: Some(1),
             braking_min: Some(1),
-            known_issue: Some(KnownIssue {
-                note: "the MPMCA's braking plan commands the full acceleration limit with a \
-                       step from the shifted plan; the emulator's servo overshoots it by ~1 %",
-                acceleration_ratio_max: 1.02,
-            }),
             ..Expectation::default()
         },
     ));
@@ -441,12 +436,12 @@ pub fn regress_registry(fixtures: &Path) -> Vec<RegressScenario> {
         mpmca_doublet_overlay("large-amplitude", "fy", 4.0, 2.5, 0.75)
             .replace("repeat = 100.0", "repeat = 2.0"),
     );
-    // Measured 1.045 on the rail (most solves during the doublets end on the shifted or the
-    // braking plan); bounded at 1.05 so any growth fails.
+    // Measured 1.0144 on the rail with every solve converged (the golden's
+    // peak_acceleration_ratio); bounded at 1.02 so any growth fails.
     large.expect.known_issue = Some(KnownIssue {
-        note: "the MPMCA's solves fail during the doublets and its fallback plans command the \
-               full acceleration limit in steps; the emulator's servo overshoots it by ~4.5 %",
-        acceleration_ratio_max: 1.05,
+        note: "the MPMCA's solved plans command the rail's full acceleration limit during the \
+               doublets; the emulator's servo overshoots it by ~1.4 %",
+        acceleration_ratio_max: 1.02,
     });
     out.push(large);
     out

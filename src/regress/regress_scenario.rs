@@ -61,6 +61,8 @@ pub struct Expectation {
     pub shifted_plan_min: Option<u64>,
     /// Least MPMCA cycles on the braking plan.
     pub braking_min: Option<u64>,
+    /// Least MPMCA cycles that applied the unfinished iterate of a solve out of time.
+    pub iterate_min: Option<u64>,
     /// A known violation of the acceleration limit, waived up to a bound (strict: the run
     /// fails once the issue is gone, so the waiver is removed with the fix).
     pub known_issue: Option<KnownIssue>,

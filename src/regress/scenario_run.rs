@@ -105,25 +105,34 @@ pub fn expectation_checks(expect: &Expectation, input: &ExpectationInput<'_>) ->
         ));
     }
     let count = |s: &str| input.statuses.get(s).copied().unwrap_or(0);
-    if let Some(m) = expect.shifted_plan_min {
-        checks.push(Check::new(
+    let least = [
+        (
+            expect.shifted_plan_min,
+            "shifted_plan",
             "shifted-plan fallback used",
-            count("shifted_plan") >= m,
-            format!(
-                "{} cycles on the shifted plan, at least {m}",
-                count("shifted_plan")
-            ),
-        ));
-    }
-    if let Some(m) = expect.braking_min {
-        checks.push(Check::new(
+            "on the shifted plan",
+        ),
+        (
+            expect.braking_min,
+            "braking",
             "braking fallback used",
-            count("braking") >= m,
-            format!(
-                "{} cycles on the braking plan, at least {m}",
-                count("braking")
-            ),
-        ));
+            "on the braking plan",
+        ),
+        (
+            expect.iterate_min,
+            "iterate",
+            "unfinished iterate applied",
+            "on the iterate",
+        ),
+    ];
+    for (min, status, name, what) in least {
+        if let Some(m) = min {
+            checks.push(Check::new(
+                name,
+                count(status) >= m,
+                format!("{} cycles {what}, at least {m}", count(status)),
+            ));
+        }
     }
     checks
 }
