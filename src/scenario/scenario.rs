@@ -261,6 +261,8 @@ impl Scenario {
         for (i, x) in s.disturbance_rms.iter().enumerate() {
             non_negative(&format!("vehicle.synthetic.disturbance_rms[{i}]"), *x)?;
         }
+        non_negative("vehicle.synthetic.remnant_scale", s.remnant_scale)?;
+        non_negative("vehicle.synthetic.disturbance_scale", s.disturbance_scale)?;
         positive("vehicle.synthetic.remnant_bandwidth", s.remnant_bandwidth)?;
         positive(
             "vehicle.synthetic.disturbance_bandwidth",

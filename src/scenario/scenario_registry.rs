@@ -20,6 +20,7 @@ const HOVER_CWA: &str = include_str!("../../fixtures/scenarios/hover-cwa.toml");
 const HOVER_EDP: &str = include_str!("../../fixtures/scenarios/hover-edp.toml");
 const HOVER_RECORDED: &str = include_str!("../../fixtures/scenarios/hover-recorded.toml");
 const HOVER_GAMEPAD: &str = include_str!("../../fixtures/scenarios/hover-gamepad.toml");
+const HOVER_GUSTS: &str = include_str!("../../fixtures/scenarios/hover-gusts.toml");
 
 /// Reference channels excited by the doublet and sum-of-sines scenarios (Table 3: specific
 /// force per axis).
@@ -48,6 +49,11 @@ pub fn registry() -> Vec<ScenarioEntry> {
             name: "hover-recorded".into(),
             summary: "the default hover replayed from recorded control inputs".into(),
             overlay: HOVER_RECORDED.into(),
+        },
+        ScenarioEntry {
+            name: "hover-gusts".into(),
+            summary: "the default hover in strong gusts (5× disturbance, 3× remnant)".into(),
+            overlay: HOVER_GUSTS.into(),
         },
         ScenarioEntry {
             name: "hover-gamepad".into(),

@@ -131,7 +131,7 @@ impl SyntheticPilot {
             .map_err(|e| VehicleError::Invalid(format!("synthetic pilot model: {e}")))?;
         let remnant = std::array::from_fn(|i| {
             ColouredNoise::new(
-                settings.remnant_rms[i],
+                settings.remnant_rms[i] * settings.remnant_scale,
                 settings.remnant_bandwidth,
                 dt,
                 seed.wrapping_mul(31).wrapping_add(101 + i as u64),
@@ -139,7 +139,7 @@ impl SyntheticPilot {
         });
         let disturbance = std::array::from_fn(|i| {
             ColouredNoise::new(
-                settings.disturbance_rms[i],
+                settings.disturbance_rms[i] * settings.disturbance_scale,
                 settings.disturbance_bandwidth,
                 dt,
                 seed.wrapping_mul(37).wrapping_add(211 + i as u64),

@@ -242,3 +242,39 @@ fn a_bad_gamepad_key_is_named_in_the_scenario_error() {
         "{e}"
     );
 }
+
+#[test]
+fn hover_gusts_scales_the_default_noise_without_restating_it() {
+    // Issue 16's strong-gust hover: 5× the default disturbance and 3× the remnant, as factors
+    // on the default's RMS values (which it does not restate).
+    let d = Scenario::default_embedded();
+    let g = by_name("hover-gusts").unwrap();
+    let (ds, gs) = (&d.vehicle.synthetic, &g.vehicle.synthetic);
+    assert_eq!((ds.remnant_scale, ds.disturbance_scale), (1.0, 1.0));
+    assert_eq!((gs.remnant_scale, gs.disturbance_scale), (3.0, 5.0));
+    assert_eq!(gs.remnant_rms, ds.remnant_rms);
+    assert_eq!(gs.disturbance_rms, ds.disturbance_rms);
+    // The pilot and the helicopter are linear about the hover, so the cues' deviation from the
+    // trim grows by a factor between the two scales (3 and 5) over 10 s of the same seed (EDP:
+    // the predictor does not change the reference). Measured: fx 4.73, fy 3.56, wx 3.38.
+    let edp = "[prediction]\nmethod = \"edp\"\n";
+    let calm = from_overlay_str(edp, "calm.toml").unwrap();
+    let mut gusty = from_overlay_str(edp, "gusty.toml").unwrap();
+    gusty.vehicle.synthetic = gs.clone();
+    let rms = |s: &Scenario, c: usize| {
+        let f = frames(s, 834);
+        let mean = f.iter().map(|fr| fr.reference[c]).sum::<f64>() / f.len() as f64;
+        (f.iter()
+            .map(|fr| (fr.reference[c] - mean).powi(2))
+            .sum::<f64>()
+            / f.len() as f64)
+            .sqrt()
+    };
+    for c in [0, 1, 3] {
+        let ratio = rms(&gusty, c) / rms(&calm, c);
+        assert!(
+            (2.5..=5.5).contains(&ratio),
+            "channel {c}: rms ratio {ratio}"
+        );
+    }
+}

@@ -59,11 +59,16 @@ pub struct SyntheticPilotSettings {
     pub parameter_spread: f64,
     /// RMS of the coloured remnant added to each pilot output [δr, δp, δψ, δc] (control units).
     pub remnant_rms: [f64; 4],
+    /// Factor on every `remnant_rms` (≥ 0; 1 in the default hover), so a scenario can scale
+    /// the remnant without restating it.
+    pub remnant_scale: f64,
     /// Corner of the 2nd-order low-pass (ζ = 0.7) that colours the remnant, rad/s (default 8).
     pub remnant_bandwidth: f64,
     /// RMS of the input-equivalent gust disturbance added to the helicopter inputs
     /// [δr, δp, δψ, δc] (control units).
     pub disturbance_rms: [f64; 4],
+    /// Factor on every `disturbance_rms` (≥ 0; 1 in the default hover).
+    pub disturbance_scale: f64,
     /// Corner of the 2nd-order low-pass (ζ = 0.7) that colours the disturbance, rad/s (default 1).
     pub disturbance_bandwidth: f64,
     /// Vestibular motion channels on the felt motion y^m (default off).
