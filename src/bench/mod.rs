@@ -4,5 +4,11 @@
 
 pub mod mpc;
 pub mod mpc_reference;
+pub mod plant;
+pub mod rsi;
+pub mod vehicle;
 
 pub use mpc::{run_mpc_bench, MpcBench, MpcBenchModel, MpcBenchSummary, TimePercentilesMs};
+pub use plant::{run_plant_bench, PlantBench, PlantBenchMount, PlantBenchReport};
+pub use rsi::{run_rsi_bench, RsiBenchCase};
+pub use vehicle::{check_vehicle_bench_cycles, run_vehicle_bench, VehicleBenchCase};
