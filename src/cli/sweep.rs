@@ -2,10 +2,11 @@
 
 use std::path::{Path, PathBuf};
 
-use cuebench::closed_loop_experiments::cycles_per_session;
+use cuebench::closed_loop_experiments::SharedProgress;
 use cuebench::sweep::{
-    check_layout, merge, run_all, run_point, submit, write_plan, write_scripts, MergeOutcome, Plan,
-    PointOutcome, SlurmSettings, SweepSpec,
+    array_task_index, merge, plan_sweep, run_all_observed, run_experiment_sweep, run_point, submit,
+    write_scripts, LocalRunObserver, LocalRunSummary, MergeOutcome, Plan, PointOutcome,
+    SlurmSettings, SweepSpec,
 };
 
 use super::progress::CycleProgress;
@@ -104,8 +105,7 @@ pub fn run(command: Command) -> anyhow::Result<()> {
 
 fn plan(a: PlanArgs) -> anyhow::Result<()> {
     let spec = SweepSpec::from_file(&a.spec)?;
-    let plan = write_plan(&spec, &a.out)?;
-    check_layout(&plan)?;
+    let plan = plan_sweep(&spec, &a.out)?;
     println!(
         "sweep `{}`: {} point(s) planned in {} (report: {})",
         plan.manifest.name,
@@ -114,18 +114,6 @@ fn plan(a: PlanArgs) -> anyhow::Result<()> {
         plan.manifest.report.as_str()
     );
     Ok(())
-}
-
-/// The index of this array task.
-fn slurm_index() -> anyhow::Result<usize> {
-    let v = std::env::var("SLURM_ARRAY_TASK_ID").map_err(|_| {
-        anyhow::anyhow!(
-            "give --index I or --all (SLURM_ARRAY_TASK_ID is not set: not an array task)"
-        )
-    })?;
-    v.trim()
-        .parse()
-        .map_err(|_| anyhow::anyhow!("SLURM_ARRAY_TASK_ID `{v}` is not a point index"))
 }
 
 fn jobs(j: Option<usize>) -> anyhow::Result<usize> {
@@ -139,11 +127,12 @@ fn jobs(j: Option<usize>) -> anyhow::Result<usize> {
 fn run_points(a: RunArgs) -> anyhow::Result<()> {
     let plan = Plan::load(&a.dir)?;
     if a.all {
-        return run_all_with_bar(&plan, jobs(a.jobs)?);
+        run_all_observed(&plan, jobs(a.jobs)?, &mut Bar(None))?;
+        return Ok(());
     }
     let index = match a.index {
         Some(i) => i,
-        None => slurm_index()?,
+        None => array_task_index(std::env::var("SLURM_ARRAY_TASK_ID").ok().as_deref())?,
     };
     let started = std::time::Instant::now();
     match run_point(&plan, index, None)? {
@@ -161,38 +150,36 @@ fn run_points(a: RunArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Every point of `plan` on `jobs` threads with a progress bar; an error lists failed points.
-pub(super) fn run_all_with_bar(plan: &Plan, jobs: usize) -> anyhow::Result<()> {
-    let duration = plan
-        .manifest
-        .point
-        .first()
-        .map(|p| plan.scenario(p).map(|s| s.duration))
-        .transpose()?
-        .unwrap_or(0.0);
-    let n = plan.len();
-    let bar = CycleProgress::new(
-        &plan.manifest.name,
-        n as u64 * cycles_per_session(duration),
-        &format!(
-            "{{elapsed_precise}} [{{bar:40}}] {{pos}}/{{len}} cycles of {n} sessions, {jobs} jobs, eta {{eta}}"
-        ),
-        false,
-    );
-    let s = run_all(plan, jobs, Some(bar.shared()));
-    bar.finish();
-    if s.skipped > 0 {
-        eprintln!("{} point(s) were complete already and skipped", s.skipped);
+/// A local run's progress bar on stderr (made when the run starts) and its skipped-points note.
+struct Bar(Option<CycleProgress>);
+
+impl LocalRunObserver for Bar {
+    fn started(&mut self, plan: &Plan, total_cycles: u64, jobs: usize) -> Option<SharedProgress> {
+        let n = plan.len();
+        let bar = CycleProgress::new(
+            &plan.manifest.name,
+            total_cycles,
+            &format!(
+                "{{elapsed_precise}} [{{bar:40}}] {{pos}}/{{len}} cycles of {n} sessions, {jobs} jobs, eta {{eta}}"
+            ),
+            false,
+        );
+        let shared = bar.shared();
+        self.0 = Some(bar);
+        Some(shared)
     }
-    if !s.failed.is_empty() {
-        let list: Vec<String> = s
-            .failed
-            .iter()
-            .map(|(i, e)| format!("point {i}: {e}"))
-            .collect();
-        anyhow::bail!("{} point(s) failed:\n{}", s.failed.len(), list.join("\n"));
+
+    fn finished(&mut self, summary: &LocalRunSummary) {
+        if let Some(bar) = self.0.take() {
+            bar.finish();
+        }
+        if summary.skipped > 0 {
+            eprintln!(
+                "{} point(s) were complete already and skipped",
+                summary.skipped
+            );
+        }
     }
-    Ok(())
 }
 
 fn print_outcome(o: &MergeOutcome, json: bool, folder: &std::path::Path) -> anyhow::Result<()> {
@@ -275,11 +262,9 @@ fn slurm(a: SlurmArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The experiment commands' path: plans `spec` into `folder/sweep`, runs every point on
-/// `jobs` threads and merges into `folder`.
-/// An experiment command's body: a new run folder `<out>/<name>-<UTC>`, the sweep path in it
-/// (plan → run every point with `jobs` at once → merge, as `cuebench sweep`), then the report
-/// as a table or (`json`) as enveloped JSON on stdout.
+/// An experiment command's body: `cuebench::sweep::run_experiment_sweep` (a new run folder
+/// `<out>/<name>-<UTC>`, the sweep path in it with `jobs` at once) with the progress bar, then
+/// the report as a table or (`json`) as enveloped JSON on stdout.
 pub(super) fn run_experiment(
     spec: &SweepSpec,
     out: &Path,
@@ -287,12 +272,7 @@ pub(super) fn run_experiment(
     jobs: usize,
     json: bool,
 ) -> anyhow::Result<()> {
-    let folder = cuebench::run_folder::RunFolder::create(
-        out,
-        name,
-        &cuebench::run_folder::utc_timestamp(std::time::SystemTime::now()),
-    )?;
-    let o = plan_run_merge(spec, folder.path(), jobs)?;
+    let (folder, o) = run_experiment_sweep(spec, out, name, jobs, &mut Bar(None))?;
     if json {
         println!(
             "{}",
@@ -303,19 +283,4 @@ pub(super) fn run_experiment(
         println!("run folder: {}", folder.path().display());
     }
     Ok(())
-}
-
-pub(super) fn plan_run_merge(
-    spec: &SweepSpec,
-    folder: &Path,
-    jobs: usize,
-) -> anyhow::Result<MergeOutcome> {
-    let plan = write_plan(spec, &folder.join("sweep"))?;
-    check_layout(&plan)?;
-    run_all_with_bar(&plan, jobs)?;
-    let o = merge(&plan, folder)?;
-    if !o.missing.is_empty() {
-        anyhow::bail!("{} point(s) missing after the run", o.missing.len());
-    }
-    Ok(o)
 }

@@ -4,6 +4,7 @@
 //! (`sweep merge`). The experiment commands of Experiments II and III are this path.
 
 mod dotted_keys;
+mod experiment_run;
 mod experiment_sweeps;
 mod local_runner;
 mod point_run;
@@ -13,11 +14,15 @@ mod sweep_plan;
 mod sweep_spec;
 
 pub use dotted_keys::{expand_dotted, set_dotted};
+pub use experiment_run::{plan_run_merge, plan_sweep, run_experiment_sweep};
 pub use experiment_sweeps::{cwa_sweep, prediction_sweep};
-pub use local_runner::{run_all, LocalRunSummary};
+pub use local_runner::{
+    run_all, run_all_observed, total_cycles, LocalRunObserver, LocalRunSummary,
+};
 pub use point_run::{read_result, run_point, PointOutcome, RESULT_FILE};
 pub use slurm_script::{
-    array_script, merge_script, parse_job_id, submit, write_scripts, SlurmSettings,
+    array_script, array_task_index, merge_script, parse_job_id, submit, write_scripts,
+    SlurmSettings,
 };
 pub use sweep_merge::{check_layout, merge, MergeOutcome, MISSING_FILE};
 pub use sweep_plan::{

@@ -164,6 +164,19 @@ pub fn write_scripts(plan: &Plan, s: &SlurmSettings) -> anyhow::Result<(PathBuf,
     Ok((run, merge))
 }
 
+/// The point index of this array task: `value` is `$SLURM_ARRAY_TASK_ID` (`None` when unset,
+/// i.e. not an array task).
+pub fn array_task_index(value: Option<&str>) -> anyhow::Result<usize> {
+    let v = value.ok_or_else(|| {
+        anyhow::anyhow!(
+            "give --index I or --all (SLURM_ARRAY_TASK_ID is not set: not an array task)"
+        )
+    })?;
+    v.trim()
+        .parse()
+        .map_err(|_| anyhow::anyhow!("SLURM_ARRAY_TASK_ID `{v}` is not a point index"))
+}
+
 /// The job id from `sbatch --parsable` output (`123` or `123;cluster`).
 pub fn parse_job_id(stdout: &str) -> anyhow::Result<String> {
     let line = stdout
@@ -225,6 +238,15 @@ mod tests {
         assert_eq!(parse_job_id("4567;main\n").unwrap(), "4567");
         assert!(parse_job_id("sbatch: error").is_err());
         assert!(parse_job_id("").is_err());
+    }
+
+    #[test]
+    fn array_task_ids_parse_and_a_missing_one_says_what_to_give() {
+        assert_eq!(array_task_index(Some(" 7\n")).unwrap(), 7);
+        let e = array_task_index(Some("x")).unwrap_err().to_string();
+        assert_eq!(e, "SLURM_ARRAY_TASK_ID `x` is not a point index");
+        let e = array_task_index(None).unwrap_err().to_string();
+        assert!(e.starts_with("give --index I or --all"), "{e}");
     }
 
     #[test]
