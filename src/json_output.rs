@@ -1,7 +1,7 @@
 //! The envelope of every `--json` the command line prints: the command's own object with
 //! `format_version` ([`JSON_FORMAT_VERSION`]) and, where the command wrote one, `run_folder`
 //! (the path as given on the command line). `summary.json` has its own version
-//! (`SUMMARY_FORMAT_VERSION` in the binary) since it is also a file.
+//! (`run::SUMMARY_FORMAT_VERSION`) since it is also a file.
 
 use std::path::Path;
 

@@ -12,6 +12,7 @@ pub mod metrics;
 pub mod nodes;
 pub mod plot;
 pub mod regress;
+pub mod run;
 pub mod run_folder;
 pub mod scenario;
 pub mod session;

@@ -1,23 +1,19 @@
 //! `cuebench run`: the main job. Vehicle, controller and emulated plant in closed loop (three
-//! nodes on loopback UDP, lockstep by default), written into a new run folder:
-//! `recording.csv` (one row per 12 ms cycle), `summary.json` (eq. (27) J_y, eq. (28) e,
-//! eq. (29) D, RMS(f^e − f^m), solver-time percentiles, plant and protocol figures),
-//! `recording.mcap` (the same signals, the robot's frames and events, for Foxglove),
-//! `scenario.toml` (the merged scenario) and PNG plots like Fig. 14/15. `--live` serves the
-//! session to Foxglove while it runs.
+//! nodes on loopback UDP, lockstep by default), written into a new run folder
+//! (`cuebench::run`: `recording.csv`, `summary.json`, `recording.mcap`, `scenario.toml` and
+//! PNG plots like Fig. 14/15). `--live` serves the session to Foxglove while it runs. This file
+//! parses the arguments, shows the progress and prints the summary.
 
 use std::net::SocketAddr;
 use std::path::PathBuf;
 
-use anyhow::Context;
-use cuebench::foxglove::{
-    session_label, write_session_mcap, LiveView, PlantMessages, Producer, RecordMessages, Topic,
-    LIVE_DEFAULT_ADDR,
+use cuebench::foxglove::LIVE_DEFAULT_ADDR;
+use cuebench::run::{
+    new_run_folder, run_session_in_folder, session_end_error, start_live_view, with_command_line,
+    write_outputs, CommandLineOverrides,
 };
-use cuebench::run_folder::{utc_timestamp, write_run_plots, RunFolder, RunInfo, Summary};
 use cuebench::scenario::limits::check_duration;
-use cuebench::scenario::resolve;
-use cuebench::session::{run_session_live, SessionParts, SessionResult};
+use cuebench::scenario::{resolve, ClockMode};
 
 use super::progress::CycleProgress;
 
@@ -49,28 +45,17 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut scenario = resolve(&args.scenario)?;
-    let mut overrides = toml::Table::new();
+    let scenario = resolve(&args.scenario)?;
     if let Some(d) = args.duration {
         check_duration(d).map_err(|m| anyhow::anyhow!("--duration-s {m}"))?;
-        overrides.insert("duration".into(), toml::Value::Float(d));
     }
-    if args.realtime {
-        let mut clock = toml::Table::new();
-        clock.insert("mode".into(), toml::Value::String("realtime".into()));
-        overrides.insert("clock".into(), toml::Value::Table(clock));
-    }
-    if !overrides.is_empty() {
-        // One layer for the command line, so the saved scenario.toml is what ran.
-        scenario = scenario.with_layer("(command line)", overrides)?;
-    }
-    let folder = RunFolder::create(
-        &args.out,
-        &scenario.name,
-        &utc_timestamp(std::time::SystemTime::now()),
-    )?;
-    folder.write_scenario(&scenario.merged_toml())?;
-    let cycles = (scenario.duration / scenario.prediction.dt).round() as u64;
+    let overrides = CommandLineOverrides {
+        duration_s: args.duration,
+        clock: args.realtime.then_some(ClockMode::Realtime),
+    };
+    let scenario = with_command_line(scenario, overrides)?;
+    let folder = new_run_folder(&args.out, &scenario)?;
+    let cycles = cuebench::session::session_cycles(&scenario, scenario.prediction.dt);
     let bar = CycleProgress::new(
         &scenario.name,
         cycles,
@@ -84,25 +69,31 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     ));
     let progress_bar = bar.clone();
     let live = match args.live {
-        Some(addr) => match start_live(addr, &scenario) {
-            Ok(view) => Some(view),
+        Some(addr) => match start_live_view(addr, &scenario) {
+            Ok(view) => {
+                eprintln!(
+                    "live view: ws://{} (Foxglove: Open connection, Foxglove WebSocket)",
+                    view.local_addr()
+                );
+                Some(view)
+            }
             Err(e) => {
-                let _ = std::fs::remove_dir_all(folder.path());
+                folder.discard();
                 return Err(e);
             }
         },
         None => None,
     };
-    let result = run_session_live(
+    let result = run_session_in_folder(
         &scenario,
+        &folder,
         Some(Box::new(move |n| {
             if n % 25 == 0 {
                 progress_bar.set_position(n);
             }
         })),
         live.as_ref().map(|v| v.tap()),
-    )
-    .with_context(|| format!("session `{}`", scenario.name));
+    );
     if let Some(view) = live {
         let stats = view.finish();
         eprintln!(
@@ -114,15 +105,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             stats.server.dropped_slow_client
         );
     }
-    let result = match result {
-        Ok(r) => r,
-        Err(e) => {
-            // Nothing was recorded (the recording is written after the session): leave no
-            // half-made run folder behind.
-            let _ = std::fs::remove_dir_all(folder.path());
-            return Err(e);
-        }
-    };
+    let result = result?;
     bar.finish();
     let (summary, json) = write_outputs(&folder, &scenario, &result)?;
     if args.json {
@@ -140,128 +123,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         );
         println!("run folder: {}", folder.path().display());
     }
-    // A session that ended early did not run as asked: say why, and fail (the folder keeps
-    // everything recorded up to the end).
-    if let hil::runtime::MpmcaEnd::VehicleDead(_) = result.mpmca_end {
-        anyhow::bail!(
-            "session `{}` ended early: {} (run folder {})",
-            scenario.name,
-            result.mpmca_end,
-            folder.path().display()
-        );
+    match session_end_error(&scenario.name, &result, folder.path()) {
+        Some(e) => Err(e),
+        None => Ok(()),
     }
-    if let Some(stop) = &result.plant_summary.stop {
-        anyhow::bail!(
-            "session `{}` ended in a plant safety stop ({stop}); its record is in {}",
-            scenario.name,
-            folder.path().display()
-        );
-    }
-    Ok(())
-}
-
-/// Starts the live view of `scenario` at `addr` (every topic) and says where it is.
-fn start_live(
-    addr: SocketAddr,
-    scenario: &cuebench::scenario::Scenario,
-) -> anyhow::Result<LiveView> {
-    let parts = SessionParts::from_scenario(scenario)?;
-    let topics = Topic::of(&[
-        Producer::Controller,
-        Producer::Plant,
-        Producer::Frames,
-        Producer::Log,
-    ]);
-    let view = LiveView::start(
-        addr,
-        &topics,
-        Some(RecordMessages::new(
-            parts.cms.clone(),
-            parts.plant.imu.offset_h,
-            parts.cycle_s(),
-            session_label(scenario),
-        )),
-        Some(PlantMessages::new(&parts.cms, None)),
-        parts.measurement_lag_cycles(),
-    )?;
-    eprintln!(
-        "live view: ws://{} (Foxglove: Open connection, Foxglove WebSocket)",
-        view.local_addr()
-    );
-    Ok(view)
-}
-
-/// Version of the layout of `summary.json` (raised when a key changes meaning or goes away).
-pub const SUMMARY_FORMAT_VERSION: u32 = 3;
-
-fn run_info(scenario: &cuebench::scenario::Scenario, result: &SessionResult) -> RunInfo {
-    RunInfo {
-        scenario: scenario.name.clone(),
-        controller: scenario.controller_label().to_string(),
-        prediction: scenario.prediction_label(),
-        cycle_dt: scenario.prediction.dt,
-        wall_time: result.wall_time_s,
-        hover_score_start: cuebench::metrics::HOVER_SCORE_START_S,
-    }
-}
-
-/// Writes recording, summary and plots; returns the summary and its JSON (with the plant and
-/// protocol figures).
-pub fn write_outputs(
-    folder: &RunFolder,
-    scenario: &cuebench::scenario::Scenario,
-    result: &SessionResult,
-) -> anyhow::Result<(Summary, String)> {
-    let mut writer = folder.recording()?;
-    for r in &result.records {
-        writer
-            .write(r)
-            .with_context(|| format!("writing {}", folder.file("recording.csv").display()))?;
-    }
-    writer.finish()?;
-    write_session_mcap(folder.path(), scenario, result, &scenario.merged_toml())?;
-    let summary = Summary::from_records(&result.records, &run_info(scenario, result));
-    let mut json: serde_json::Value = serde_json::from_str(&summary.to_json())?;
-    let p = &result.plant_summary;
-    let node = &result.plant_node;
-    json["plant"] = serde_json::json!({
-        "clearance_min_m": p.clearance_min_m,
-        "velocity_usage_max": cuebench::json_output::per_axis(&p.velocity_usage_max),
-        "acceleration_usage_max": cuebench::json_output::per_axis(&p.acceleration_usage_max),
-        "position_excess_max": cuebench::json_output::per_axis(&p.position_excess_max),
-        "stop": p.stop.as_ref().map(|s| serde_json::json!({
-            "cycle": s.cycle,
-            "reason": s.reason.to_string(),
-            "detail": s.reason,
-        })),
-    });
-    json["protocol"] = serde_json::json!({
-        "plant_cycles": node.cycles,
-        "replies_fresh": node.server.fresh,
-        "replies_late": node.server.late,
-        "datagrams_foreign": node.server.foreign,
-        "datagrams_undecodable": {
-            "total": node.decode_errors.total(),
-            "framing": node.decode_errors.framing,
-            "syntax": node.decode_errors.syntax,
-            "schema": node.decode_errors.schema,
-            "bad_number": node.decode_errors.bad_number,
-            "non_finite": node.decode_errors.non_finite,
-            "out_of_range": node.decode_errors.out_of_range,
-        },
-        "replies_stale": node.server.stale,
-        "cycle_jitter_us": node.jitter,
-        "overruns": node.overruns,
-        "measurement_lag_cycles": result.measurement_lag_cycles,
-    });
-    json["format_version"] = serde_json::json!(SUMMARY_FORMAT_VERSION);
-    json["run_folder"] = serde_json::json!(folder.path().display().to_string());
-    let text = serde_json::to_string_pretty(&json)?;
-    std::fs::write(folder.file("summary.json"), &text)
-        .with_context(|| format!("writing {}", folder.file("summary.json").display()))?;
-    let budget = cuebench::session::SessionParts::from_scenario(scenario)?
-        .step_budget(scenario.clock.mode)
-        .map(|b| b.as_secs_f64());
-    write_run_plots(folder.path(), &result.records, budget)?;
-    Ok((summary, text))
 }

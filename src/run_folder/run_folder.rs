@@ -88,6 +88,12 @@ impl RunFolder {
         &self.path
     }
 
+    /// Removes the folder and everything in it, best effort (a run that recorded nothing
+    /// leaves no half-made folder behind).
+    pub fn discard(&self) {
+        let _ = std::fs::remove_dir_all(&self.path);
+    }
+
     /// A file inside the folder.
     pub fn file(&self, name: &str) -> PathBuf {
         self.path.join(name)
