@@ -3,7 +3,7 @@
 
 use cuebench::closed_loop_experiments::{
     aggregate, experiment_alpha_grid, hover_trial_csv, hover_trial_path, prediction_scenario,
-    run_cwa_experiment, run_prediction_experiment, CwaExperimentSettings,
+    run_cwa_experiment, run_prediction_experiment, CueingFigures, CwaExperimentSettings,
     PredictionExperimentSettings, Predictor, TrialResult, TRIAL_DURATION_S,
 };
 use cuebench::run_folder::ChannelValues;
@@ -35,10 +35,12 @@ fn result(trial: u32, predictor: Predictor, j_y: f64, e0: f64) -> TrialResult {
     TrialResult {
         trial,
         predictor,
-        j_y,
-        e: [e0, 2.0 * e0, 0.0, 0.0, 0.0, 1.0].into(),
-        j_y_step: Some(2.0 * j_y),
-        e_per_sample_step: Some([10.0 * e0, 0.0, 0.0, 0.0, 0.0, 0.0].into()),
+        figures: CueingFigures {
+            j_y,
+            e: [e0, 2.0 * e0, 0.0, 0.0, 0.0, 1.0].into(),
+            j_y_step: Some(2.0 * j_y),
+            e_per_sample_step: Some([10.0 * e0, 0.0, 0.0, 0.0, 0.0, 0.0].into()),
+        },
         wall_time_s: 0.0,
         cycles: 0,
         early_stop: None,
@@ -61,12 +63,12 @@ fn aggregation_averages_each_predictor_over_its_trials() {
     assert_eq!(m[0].predictor, edp);
     assert_eq!(m[0].trials, 2);
     // Means by hand: (1 + 3)/2 = 2, e_fx (0.5 + 1.5)/2 = 1, e_fy (1 + 3)/2 = 2, e_wz 1.
-    assert!((m[0].j_y - 2.0).abs() < 1e-15);
+    assert!((m[0].figures.j_y - 2.0).abs() < 1e-15);
     let want: ChannelValues = [1.0, 2.0, 0.0, 0.0, 0.0, 1.0].into();
-    assert_eq!(m[0].e, want);
+    assert_eq!(m[0].figures.e, want);
     // PMP: (0.2 + 0.4)/2 = 0.3, e_fx (0.1 + 0.3)/2 = 0.2.
-    assert!((m[1].j_y - 0.3).abs() < 1e-15);
-    assert!((m[1].e.fx - 0.2).abs() < 1e-15);
+    assert!((m[1].figures.j_y - 0.3).abs() < 1e-15);
+    assert!((m[1].figures.e.fx - 0.2).abs() < 1e-15);
 }
 
 #[test]
@@ -136,8 +138,11 @@ fn tiny_prediction_experiment_gives_finite_figures_and_files() {
     for m in &report.means {
         // J_y (27) is a sum of norms over 50 cycles: finite and positive (y^e ≠ ŷ in general:
         // the MPMCA cannot track ŷ exactly).
-        assert!(m.j_y.is_finite() && m.j_y > 0.0, "{m:?}");
-        assert!(m.e.fz.is_finite() && m.e.wx.is_finite(), "{m:?}");
+        assert!(m.figures.j_y.is_finite() && m.figures.j_y > 0.0, "{m:?}");
+        assert!(
+            m.figures.e.fz.is_finite() && m.figures.e.wx.is_finite(),
+            "{m:?}"
+        );
     }
     assert_eq!(report.early_stops(), 0);
     assert!(report.pmp_below_every_edp.is_some());

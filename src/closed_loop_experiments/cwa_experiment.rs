@@ -10,6 +10,7 @@ use std::sync::Arc;
 
 use serde::Serialize;
 
+use super::experiment_duration::check_experiment_duration;
 use super::parallel_sessions::{run_parallel, SharedProgress};
 use super::prediction_experiment::session_progress;
 use super::session_figures::{measure_session, SessionFigures};
@@ -95,12 +96,7 @@ pub fn run_cwa_experiment(
     settings: &CwaExperimentSettings,
     progress: Option<SharedProgress>,
 ) -> anyhow::Result<CwaReport> {
-    if !(settings.duration.is_finite() && settings.duration > 0.0) {
-        anyhow::bail!(
-            "duration must be positive seconds, got {}",
-            settings.duration
-        );
-    }
+    check_experiment_duration(settings.duration)?;
     let mut list = Vec::new();
     for &seed in &settings.seeds {
         for kind in [ControllerKind::Mpmca, ControllerKind::Cwa] {

@@ -4,7 +4,9 @@
 //! eq. (29) with the MPMCA and with the CWA for several synthetic pilots).
 
 mod alpha_grid;
+mod cueing_figures;
 mod cwa_experiment;
+mod experiment_duration;
 mod hover_trials;
 mod lateral_oscillation;
 mod oscillation_experiment;
@@ -13,6 +15,7 @@ mod prediction_experiment;
 mod session_figures;
 
 pub use alpha_grid::{experiment_alpha_grid, log_spaced, ALPHA_COUNT, ALPHA_MAX, ALPHA_MIN};
+pub use cueing_figures::CueingFigures;
 pub use cwa_experiment::{run_cwa_experiment, CwaExperimentSettings, CwaReport, PilotHoverScores};
 pub use hover_trials::{hover_trial_csv, hover_trial_path, TRIAL_DURATION_S};
 pub use lateral_oscillation::{

@@ -10,6 +10,8 @@ use std::sync::Arc;
 use serde::Serialize;
 
 use super::alpha_grid::experiment_alpha_grid;
+use super::cueing_figures::CueingFigures;
+use super::experiment_duration::check_experiment_duration;
 use super::hover_trials::hover_trial_path;
 use super::parallel_sessions::{run_parallel, SharedProgress};
 use super::session_figures::{measure_session, SessionFigures};
@@ -100,14 +102,9 @@ pub struct TrialResult {
     pub trial: u32,
     /// Predictor.
     pub predictor: Predictor,
-    /// Eq. (27) of y^e against ŷ over the session (12 ms samples).
-    pub j_y: f64,
-    /// Eq. (28) per channel (dimensionless), ratio of sums over the 12 ms cycles.
-    pub e: ChannelValues,
-    /// The paper's eq. (27): over the 6 ms vehicle steps, y^e held over each cycle.
-    pub j_y_step: Option<f64>,
-    /// The paper's eq. (28) as printed: Σ err²/ŷ² per 6 ms sample, per channel.
-    pub e_per_sample_step: Option<ChannelValues>,
+    /// J_y and e of the session (keys `j_y`, `e`, `j_y_step`, `e_per_sample_step`).
+    #[serde(flatten)]
+    pub figures: CueingFigures,
     /// Wall time of the session, s.
     pub wall_time_s: f64,
     /// Control cycles recorded.
@@ -124,14 +121,9 @@ pub struct PredictorMean {
     pub predictor: Predictor,
     /// Trials averaged.
     pub trials: usize,
-    /// Mean of eq. (27) over trials.
-    pub j_y: f64,
-    /// Mean of eq. (28) over trials, per channel.
-    pub e: ChannelValues,
-    /// Mean of the paper's eq. (27) at 6 ms (`None` if a trial lacks it).
-    pub j_y_step: Option<f64>,
-    /// Mean of the paper's eq. (28) as printed, per channel (`None` if a trial lacks it).
-    pub e_per_sample_step: Option<ChannelValues>,
+    /// The means over the trials, in sum order (keys as [`TrialResult`]'s).
+    #[serde(flatten)]
+    pub figures: CueingFigures,
 }
 
 /// What Experiment II measured.
@@ -170,7 +162,7 @@ pub fn aggregate(results: &[TrialResult], predictors: &[Predictor]) -> Vec<Predi
             let mut j = 0.0;
             let mut j_step = Some(0.0);
             let mut e_step = Some([0.0; 6]);
-            for r in &rows {
+            for r in rows.iter().map(|r| &r.figures) {
                 j += r.j_y;
                 for (s, x) in e.iter_mut().zip(channels(&r.e)) {
                     *s += x;
@@ -183,10 +175,12 @@ pub fn aggregate(results: &[TrialResult], predictors: &[Predictor]) -> Vec<Predi
             Some(PredictorMean {
                 predictor: *p,
                 trials: rows.len(),
-                j_y: j / n,
-                e: e.map(|s| s / n).into(),
-                j_y_step: j_step.map(|s| s / n),
-                e_per_sample_step: e_step.map(|s| s.map(|x| x / n).into()),
+                figures: CueingFigures {
+                    j_y: j / n,
+                    e: e.map(|s| s / n).into(),
+                    j_y_step: j_step.map(|s| s / n),
+                    e_per_sample_step: e_step.map(|s| s.map(|x| x / n).into()),
+                },
             })
         })
         .collect()
@@ -254,12 +248,7 @@ pub fn run_prediction_experiment(
     settings: &PredictionExperimentSettings,
     progress: Option<SharedProgress>,
 ) -> anyhow::Result<PredictionReport> {
-    if !(settings.duration.is_finite() && settings.duration > 0.0) {
-        anyhow::bail!(
-            "duration must be positive seconds, got {}",
-            settings.duration
-        );
-    }
+    check_experiment_duration(settings.duration)?;
     let mut jobs_list = Vec::new();
     for &t in &settings.trials {
         let file = hover_trial_path(&settings.trials_dir, t);
@@ -315,10 +304,12 @@ impl TrialResult {
         TrialResult {
             trial,
             predictor,
-            j_y: f.j_y,
-            e: f.e.into(),
-            j_y_step: f.j_y_step,
-            e_per_sample_step: f.e_per_sample_step.map(Into::into),
+            figures: CueingFigures {
+                j_y: f.j_y,
+                e: f.e.into(),
+                j_y_step: f.j_y_step,
+                e_per_sample_step: f.e_per_sample_step.map(Into::into),
+            },
             wall_time_s: f.wall_time_s,
             cycles: f.cycles,
             early_stop: f.early_stop.clone(),
@@ -339,7 +330,7 @@ impl PredictionReport {
         let pmp = means
             .iter()
             .find(|m| m.predictor == Predictor::Pmp)
-            .map(|m| m.j_y);
+            .map(|m| m.figures.j_y);
         let edp_of = |j: &dyn Fn(&PredictorMean) -> Option<f64>| -> Vec<(f64, f64)> {
             means
                 .iter()
@@ -349,9 +340,9 @@ impl PredictionReport {
                 })
                 .collect()
         };
-        let edp = edp_of(&|m| Some(m.j_y));
+        let edp = edp_of(&|m| Some(m.figures.j_y));
         let best = |v: &[(f64, f64)]| v.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1));
-        let best_edp_step = best(&edp_of(&|m| m.j_y_step));
+        let best_edp_step = best(&edp_of(&|m| m.figures.j_y_step));
         let mut report = PredictionReport {
             duration_s,
             trials,
@@ -388,9 +379,9 @@ impl PredictionReport {
                 "{},{},{:.6e},{},{}\n",
                 predictor_cells(m.predictor),
                 m.trials,
-                m.j_y,
-                e_cells(&m.e),
-                step_cells(m.j_y_step, m.e_per_sample_step.as_ref())
+                m.figures.j_y,
+                e_cells(&m.figures.e),
+                step_cells(m.figures.j_y_step, m.figures.e_per_sample_step.as_ref())
             );
         }
         s
@@ -408,11 +399,11 @@ impl PredictionReport {
                 "{},{},{:.6e},{},{:.3},{},{}\n",
                 r.trial,
                 predictor_cells(r.predictor),
-                r.j_y,
-                e_cells(&r.e),
+                r.figures.j_y,
+                e_cells(&r.figures.e),
                 r.wall_time_s,
                 r.cycles,
-                step_cells(r.j_y_step, r.e_per_sample_step.as_ref())
+                step_cells(r.figures.j_y_step, r.figures.e_per_sample_step.as_ref())
             );
         }
         s
@@ -430,7 +421,7 @@ impl PredictionReport {
             .means
             .iter()
             .filter_map(|m| match m.predictor {
-                Predictor::Edp { alpha } => Some((alpha.log10(), m.j_y)),
+                Predictor::Edp { alpha } => Some((alpha.log10(), m.figures.j_y)),
                 Predictor::Pmp => None,
             })
             .collect();
@@ -446,7 +437,10 @@ impl PredictionReport {
             } else {
                 (-1.0, 1.0)
             };
-            series.push(Series::new("PMP", vec![(x0, p.j_y), (x1, p.j_y)]));
+            series.push(Series::new(
+                "PMP",
+                vec![(x0, p.figures.j_y), (x1, p.figures.j_y)],
+            ));
         }
         lines(
             path,
@@ -478,11 +472,11 @@ impl PredictionReport {
             "e_wz"
         );
         for m in &self.means {
-            let e = &m.e;
+            let e = &m.figures.e;
             s += &format!(
                 "{:<14} {:>10.4}  {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>7.3}\n",
                 m.predictor.label(),
-                m.j_y,
+                m.figures.j_y,
                 e.fx,
                 e.fy,
                 e.fz,
@@ -497,8 +491,11 @@ impl PredictionReport {
             "predictor", "J_y 6 ms", "e_fx", "e_fy", "e_fz", "e_wx", "e_wy", "e_wz"
         );
         for m in &self.means {
-            let j = m.j_y_step.map_or("-".to_string(), |j| format!("{j:.4}"));
-            let e = m.e_per_sample_step.as_ref().map_or(
+            let j = m
+                .figures
+                .j_y_step
+                .map_or("-".to_string(), |j| format!("{j:.4}"));
+            let e = m.figures.e_per_sample_step.as_ref().map_or(
                 [
                     "-".to_string(),
                     "-".into(),
