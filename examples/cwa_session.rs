@@ -36,19 +36,8 @@ fn main() -> anyhow::Result<()> {
         let f = vehicle.next_cycle();
         let t0 = std::time::Instant::now();
         let step = cwa.step(&f.reference);
-        let mut r = CycleRecord::empty(f.time);
+        let mut r = CycleRecord::offline_cwa(f, &step);
         r.solver_time = t0.elapsed().as_secs_f64();
-        r.reference = f.reference;
-        r.prediction_first = f.prediction[0];
-        r.expected = step.expected.into();
-        r.measured = step.expected.into();
-        r.washout_expected = step.expected.into();
-        r.position_setpoint = step.setpoint.position.into();
-        r.velocity_setpoint = step.setpoint.velocity.into();
-        r.acceleration_setpoint = step.setpoint.acceleration.into();
-        r.position_measured = step.setpoint.position.into();
-        r.vehicle_velocity = f.helicopter_velocity;
-        r.solver_status = "converged";
         writer.write(&r)?;
         records.push(r);
     }

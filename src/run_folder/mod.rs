@@ -2,6 +2,7 @@
 //! `scenario.toml` (what ran) and PNG plots.
 
 mod cycle_record;
+mod offline_cwa_record;
 mod recording_csv;
 #[allow(clippy::module_inception)]
 mod run_folder;

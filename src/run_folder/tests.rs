@@ -25,18 +25,7 @@ fn vehicle_and_cwa_session_writes_a_complete_run_folder() {
     for j in 0..cycles {
         let f = vehicle.next_cycle();
         let step = cwa.step(&f.reference);
-        let mut r = CycleRecord::empty(f.time);
-        r.reference = f.reference;
-        r.prediction_first = f.prediction[0];
-        r.expected = step.expected.into();
-        r.measured = step.expected.into();
-        r.washout_expected = step.expected.into();
-        r.position_setpoint = step.setpoint.position.into();
-        r.velocity_setpoint = step.setpoint.velocity.into();
-        r.acceleration_setpoint = step.setpoint.acceleration.into();
-        r.position_measured = step.setpoint.position.into();
-        r.vehicle_velocity = f.helicopter_velocity;
-        r.solver_status = "converged";
+        let mut r = CycleRecord::offline_cwa(f, &step);
         r.solver_time = 1e-4 * (1 + j % 7) as f64;
         writer.write(&r).unwrap();
         records.push(r);
