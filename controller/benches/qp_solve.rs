@@ -10,53 +10,23 @@ use std::time::Duration;
 use controller::dims::*;
 use controller::qp::{QpSolution, StageQp};
 use controller::riccati::{HessianShift, Riccati};
-use controller::{
-    AlmSettings, AlmSolver, CycleInput, ManualClock, MpcConfig, Mpmca, QpSolver, StandInModel,
-};
+use controller::{AlmSettings, AlmSolver, ManualClock, MpcConfig, QpSolver, StandInModel};
 use criterion::{criterion_group, criterion_main, Criterion};
+
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 /// A QP of the closed loop after 2 s of a moderate multi-axis reference, with the solution the
 /// controller found for it.
 fn recorded_qp() -> (StageQp, QpSolution) {
     let config = MpcConfig::default();
     let n = config.horizon_steps;
-    let dt = config.cycle_time;
-    let neutral = AxisVector::from_column_slice(&config.neutral[..N_AXES]);
     let solver = AlmSolver::new(AlmSettings::default(), n);
-    let mut mpmca = Mpmca::new(
-        config,
-        StandInModel::new(neutral),
-        Box::new(solver),
-        neutral,
-    )
-    .unwrap();
-    let clock = ManualClock::new(Duration::ZERO);
-    let (mut q, mut v) = (neutral, AxisVector::zeros());
-    let mut pred = vec![OutputVector::zeros(); n];
-    for cycle in 0..170 {
-        let t = cycle as f64 * dt;
-        for (k, p) in pred.iter_mut().enumerate() {
-            let tk = t + k as f64 * dt;
-            *p = OutputVector::new(
-                1.5 * (1.1 * tk).sin(),
-                2.0 * (0.6 * tk).cos(),
-                9.81 + 1.0 * (0.8 * tk).sin(),
-                0.1 * (0.9 * tk).sin(),
-                0.1 * (0.5 * tk).sin(),
-                0.2 * (0.3 * tk).sin(),
-            );
-        }
-        let input = CycleInput {
-            position: q,
-            velocity: v,
-            reference: pred[0],
-            reference_prediction: &pred,
-        };
-        let out = mpmca.step(&input, &clock, None).unwrap();
-        q = AxisVector::from(out.setpoint.position);
-        v = AxisVector::from(out.setpoint.velocity);
-    }
+    let (mut mpmca, neutral) = common::stand_in_mpmca(config.clone(), Box::new(solver));
+    let amplitude = [1.5, 2.0, 1.0, 0.1, 0.1, 0.2];
+    common::fly_sum_of_sines(&mut mpmca, &config, neutral, amplitude, 170, |_, _| {});
     let qp = mpmca.last_qp().clone();
+    let clock = ManualClock::new(Duration::ZERO);
     let mut sol = QpSolution::zeros(n);
     let mut solver = AlmSolver::new(AlmSettings::precise(), n);
     solver.solve(&qp, &mut sol, &clock, None);

@@ -69,50 +69,23 @@ fn recorded_qps(
     cycles: usize,
     every: usize,
 ) -> Vec<controller::qp::StageQp> {
-    use controller::dims::*;
-    use controller::{CycleInput, Mpmca, StandInModel};
     let n = controller::grid::TimeGrid::new(&config).stages();
-    let dt = config.cycle_time;
-    let n_ref = config.horizon_steps;
-    let neutral = common::neutral_axes(&config);
     let solver = AdmmSolver::new(AdmmSettings::default(), n);
-    let mut mpmca = Mpmca::new(
-        config,
-        StandInModel::new(neutral),
-        Box::new(solver),
-        neutral,
-    )
-    .unwrap();
-    let clock = ManualClock::new(Duration::ZERO);
-    let (mut q, mut v) = (neutral, AxisVector::zeros());
-    let mut pred = vec![OutputVector::zeros(); n_ref];
+    let (mut mpmca, neutral) = common::stand_in_mpmca(config.clone(), Box::new(solver));
     let mut out_qps = Vec::new();
-    for cycle in 0..cycles {
-        let t = cycle as f64 * dt;
-        for (k, p) in pred.iter_mut().enumerate() {
-            let tk = t + k as f64 * dt;
-            *p = OutputVector::new(
-                3.0 * (1.1 * tk).sin(),
-                4.0 * (0.6 * tk).cos(),
-                9.81 + 2.0 * (0.8 * tk).sin(),
-                0.3 * (0.9 * tk).sin(),
-                0.3 * (0.5 * tk).sin(),
-                0.4 * (0.3 * tk).sin(),
-            );
-        }
-        let input = CycleInput {
-            position: q,
-            velocity: v,
-            reference: pred[0],
-            reference_prediction: &pred,
-        };
-        let out = mpmca.step(&input, &clock, None).unwrap();
-        q = AxisVector::from(out.setpoint.position);
-        v = AxisVector::from(out.setpoint.velocity);
-        if cycle % every == every - 1 {
-            out_qps.push(mpmca.last_qp().clone());
-        }
-    }
+    let amplitude = [3.0, 4.0, 2.0, 0.3, 0.3, 0.4];
+    common::fly_sum_of_sines(
+        &mut mpmca,
+        &config,
+        neutral,
+        amplitude,
+        cycles,
+        |cycle, m| {
+            if cycle % every == every - 1 {
+                out_qps.push(m.last_qp().clone());
+            }
+        },
+    );
     out_qps
 }
 

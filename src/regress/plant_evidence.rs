@@ -26,19 +26,13 @@ pub struct PlantEvidence<'a> {
     pub known_issue: Option<&'a KnownIssue>,
 }
 
-/// Name of a stop reason for tables (`missing_commands`, `position_limit`, ...).
-pub fn stop_reason_name(reason: &StopReason) -> &'static str {
-    match reason {
-        StopReason::Requested => "requested",
-        StopReason::NonFiniteCommand { .. } => "non_finite_command",
-        StopReason::PositionLimit { .. } => "position_limit",
-        StopReason::VelocityLimit { .. } => "velocity_limit",
-        StopReason::AccelerationLimit { .. } => "acceleration_limit",
-        StopReason::NotStoppable { .. } => "not_stoppable",
-        StopReason::MissingCommands { .. } => "missing_commands",
-        StopReason::Clearance { .. } => "clearance",
-        StopReason::ClearancePredicted { .. } => "clearance_predicted",
-    }
+/// Name of a stop reason for tables (`missing_commands`, `position_limit`, ...): its serialised
+/// `kind` (`plant::StopReason`'s serde names, the one owner of these words).
+pub fn stop_reason_name(reason: &StopReason) -> String {
+    serde_json::to_value(reason)
+        .ok()
+        .and_then(|v| v.get("kind")?.as_str().map(str::to_owned))
+        .unwrap_or_else(|| format!("{reason:?}"))
 }
 
 /// Smallest distance of any measured axis position to its nearer limit over the run, as a
@@ -218,4 +212,19 @@ pub fn recording_evidence(
         figures,
         Check::new(&format!("{label} recording whole"), passed, detail),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stop_reason_names_are_the_serialised_kinds() {
+        // The words `[expect] stop_reasons` of the regress registry name (registry.rs).
+        assert_eq!(
+            stop_reason_name(&StopReason::MissingCommands { count: 4 }),
+            "missing_commands"
+        );
+        assert_eq!(stop_reason_name(&StopReason::Requested), "requested");
+    }
 }

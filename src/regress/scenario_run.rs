@@ -79,7 +79,7 @@ pub fn expectation_checks(expect: &Expectation, input: &ExpectationInput<'_>) ->
         let name = stop_reason_name(&s.reason);
         checks.push(Check::new(
             "stop reason as expected",
-            expect.stop_reasons.contains(&name),
+            expect.stop_reasons.contains(&name.as_str()),
             format!("{name}; allowed: {}", expect.stop_reasons.join(", ")),
         ));
     }

@@ -38,6 +38,52 @@ pub fn stand_in_mpmca(
     (mpmca, neutral)
 }
 
+/// Flies `mpmca` for `cycles` control cycles of `config.cycle_time` from rest at `neutral`,
+/// closed with an ideal plant (the next measured state is the set-point), on a sum of sines
+/// predicted perfectly over `config.horizon_steps` samples: channel j is
+/// `offset_j + amplitude_j · sin/cos(ω_j t)` (H; m/s², rad/s; fz about 9.81 m/s²), with ω
+/// 1.1, 0.6, 0.8, 0.9, 0.5, 0.3 rad/s. `each(cycle, mpmca)` sees the controller after every
+/// step (its `last_qp` is then a "recorded" QP: real linearisation, warm-started history).
+pub fn fly_sum_of_sines<M: OutputModel>(
+    mpmca: &mut Mpmca<M>,
+    config: &MpcConfig,
+    neutral: AxisVector,
+    amplitude: [f64; 6],
+    cycles: usize,
+    mut each: impl FnMut(usize, &Mpmca<M>),
+) {
+    use controller::{CycleInput, ManualClock};
+    let dt = config.cycle_time;
+    let clock = ManualClock::new(std::time::Duration::ZERO);
+    let (mut q, mut v) = (neutral, AxisVector::zeros());
+    let mut pred = vec![OutputVector::zeros(); config.horizon_steps];
+    let a = amplitude;
+    for cycle in 0..cycles {
+        let t = cycle as f64 * dt;
+        for (k, p) in pred.iter_mut().enumerate() {
+            let tk = t + k as f64 * dt;
+            *p = OutputVector::new(
+                a[0] * (1.1 * tk).sin(),
+                a[1] * (0.6 * tk).cos(),
+                9.81 + a[2] * (0.8 * tk).sin(),
+                a[3] * (0.9 * tk).sin(),
+                a[4] * (0.5 * tk).sin(),
+                a[5] * (0.3 * tk).sin(),
+            );
+        }
+        let input = CycleInput {
+            position: q,
+            velocity: v,
+            reference: pred[0],
+            reference_prediction: &pred,
+        };
+        let out = mpmca.step(&input, &clock, None).unwrap();
+        q = AxisVector::from(out.setpoint.position);
+        v = AxisVector::from(out.setpoint.velocity);
+        each(cycle, mpmca);
+    }
+}
+
 /// A random QP: random stoppable x0 near the neutral pose, random linearisation inputs, a
 /// dynamically consistent rollout through the stand-in model, and a large random reference
 /// (so input, velocity and braking bounds become active).
