@@ -8,7 +8,7 @@
 use std::path::PathBuf;
 
 use cuebench::closed_loop_experiments::{
-    hover_trial_path, PredictionExperimentSettings, Predictor,
+    existing_hover_trial, PredictionExperimentSettings, Predictor,
 };
 use cuebench::sweep::prediction_sweep;
 
@@ -63,10 +63,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let trials = parse_trials(&args.trials)?;
     for &t in &trials {
-        let file = hover_trial_path(&args.trials_dir, t);
-        if !file.is_file() {
-            anyhow::bail!("trial {t}: recorded inputs {} not found", file.display());
-        }
+        existing_hover_trial(&args.trials_dir, t)?;
     }
     let jobs = match args.jobs {
         Some(0) => anyhow::bail!("--jobs must be at least 1"),

@@ -15,6 +15,18 @@ pub fn hover_trial_path(dir: &Path, trial: u32) -> PathBuf {
     dir.join(format!("hover_trial_{trial}.csv"))
 }
 
+/// [`hover_trial_path`] of `trial`, an error naming the trial and the path if no file is there.
+pub fn existing_hover_trial(dir: &Path, trial: u32) -> anyhow::Result<PathBuf> {
+    let file = hover_trial_path(dir, trial);
+    if !file.is_file() {
+        anyhow::bail!(
+            "trial {trial}: recorded inputs {} not found",
+            file.display()
+        );
+    }
+    Ok(file)
+}
+
 /// The recorded-input CSV (`t [s],dr [1],dp [1],dpsi [1],dc [1]`, one row per vehicle step) of the default
 /// synthetic pilot flying the default hover for `duration` s with vehicle seed `seed`.
 /// Deterministic: the same seed gives the same bytes. The predictor does not influence the

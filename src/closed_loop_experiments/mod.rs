@@ -17,7 +17,7 @@ mod session_figures;
 pub use alpha_grid::{experiment_alpha_grid, log_spaced, ALPHA_COUNT, ALPHA_MAX, ALPHA_MIN};
 pub use cueing_figures::CueingFigures;
 pub use cwa_experiment::{run_cwa_experiment, CwaExperimentSettings, CwaReport, PilotHoverScores};
-pub use hover_trials::{hover_trial_csv, hover_trial_path, TRIAL_DURATION_S};
+pub use hover_trials::{existing_hover_trial, hover_trial_csv, hover_trial_path, TRIAL_DURATION_S};
 pub use lateral_oscillation::{
     lateral_oscillation_scenario, oscillation_figures, run_lateral_oscillation,
     LateralOscillationReport, LateralOscillationSettings, LateralRun, OscillationFigures,

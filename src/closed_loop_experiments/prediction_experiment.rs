@@ -12,7 +12,7 @@ use serde::Serialize;
 use super::alpha_grid::experiment_alpha_grid;
 use super::cueing_figures::CueingFigures;
 use super::experiment_duration::check_experiment_duration;
-use super::hover_trials::hover_trial_path;
+use super::hover_trials::existing_hover_trial;
 use super::parallel_sessions::{run_parallel, SharedProgress};
 use super::session_figures::{measure_session, SessionFigures};
 use crate::run_folder::ChannelValues;
@@ -251,10 +251,7 @@ pub fn run_prediction_experiment(
     check_experiment_duration(settings.duration)?;
     let mut jobs_list = Vec::new();
     for &t in &settings.trials {
-        let file = hover_trial_path(&settings.trials_dir, t);
-        if !file.is_file() {
-            anyhow::bail!("trial {t}: recorded inputs {} not found", file.display());
-        }
+        let file = existing_hover_trial(&settings.trials_dir, t)?;
         for &p in &settings.predictors {
             jobs_list.push((t, p, prediction_scenario(&file, settings.duration, p)));
         }

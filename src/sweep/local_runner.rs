@@ -96,3 +96,23 @@ pub fn run_all_observed(
         None => Ok(s),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn failed_points_are_listed_one_a_line() {
+        let s = LocalRunSummary {
+            ran: 1,
+            skipped: 0,
+            failed: vec![(2, "boom".into()), (5, "bad scenario".into())],
+        };
+        let e = s.failure().unwrap().to_string();
+        assert_eq!(
+            e,
+            "2 point(s) failed:\npoint 2: boom\npoint 5: bad scenario"
+        );
+        assert!(LocalRunSummary::default().failure().is_none());
+    }
+}
