@@ -37,3 +37,32 @@ pub fn run_session_in_folder(
     }
     result
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::from_overlay_str;
+
+    #[test]
+    fn a_session_that_cannot_start_leaves_no_folder() {
+        // Recorded inputs that do not exist: the scenario loads, the vehicle cannot be built.
+        let s = from_overlay_str(
+            "duration = 0.1\n[vehicle]\nsource = \"recorded\"\n\
+             [vehicle.recorded]\nfile = \"/nonexistent/cuebench/inputs.csv\"\n",
+            "missing-inputs.toml",
+        )
+        .unwrap();
+        let parent =
+            std::env::temp_dir().join(format!("cuebench-run-missing-{}", std::process::id()));
+        let folder = new_run_folder(&parent, &s).unwrap();
+        assert!(folder.file(crate::run_folder::SCENARIO_FILE).is_file());
+        let Err(e) = run_session_in_folder(&s, &folder, None, None) else {
+            panic!("a session without its recorded inputs ran");
+        };
+        let text = format!("{e:#}");
+        assert!(text.starts_with(&format!("session `{}`", s.name)), "{text}");
+        assert!(text.contains("inputs.csv"), "{text}");
+        assert!(!folder.path().exists(), "{}", folder.path().display());
+        let _ = std::fs::remove_dir_all(parent);
+    }
+}
