@@ -6,12 +6,10 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use anyhow::Context;
 use cuebench::regress::{
-    json, nominal_cycles, passed, regress_registry, run_regress, select, table, RegressContext,
-    RegressOptions, RegressProgress,
+    failure, json, nominal_cycles, passed, regress_registry, run_regress, select, table,
+    RegressContext, RegressOptions, RegressProgress,
 };
-use cuebench::run_folder::utc_timestamp;
 
 use super::progress::CycleProgress;
 
@@ -73,22 +71,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         return Ok(());
     }
-    if !args.fixtures.join("golden").is_dir() && !args.update {
-        anyhow::bail!(
-            "{} is not a folder (run from the repository root, or pass --fixtures)",
-            args.fixtures.join("golden").display()
-        );
-    }
-    let out_dir = args.out.join(format!(
-        "regress-{}",
-        utc_timestamp(std::time::SystemTime::now())
-    ));
-    std::fs::create_dir_all(&out_dir).with_context(|| format!("creating {}", out_dir.display()))?;
-    let context = RegressContext {
-        golden_dir: args.fixtures.join("golden"),
-        out_dir: out_dir.clone(),
-        controller_binary: std::env::current_exe().ok(),
-    };
+    let context = RegressContext::create(
+        &args.fixtures,
+        &args.out,
+        args.update,
+        std::env::current_exe().ok(),
+    )?;
+    let out_dir = context.out_dir.clone();
     let total: u64 = scenarios.iter().map(nominal_cycles).sum();
     let bar = CycleProgress::new(
         "regress",
@@ -126,13 +115,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             println!("goldens written to {}", context.golden_dir.display());
         }
     }
-    if results.iter().all(|r| passed(r, args.update)) {
-        Ok(())
-    } else {
-        Err(anyhow::anyhow!(
-            "{} of {} regression scenarios failed",
-            results.iter().filter(|r| !passed(r, args.update)).count(),
-            results.len()
-        ))
+    match failure(&results, args.update) {
+        Some(e) => Err(e),
+        None => Ok(()),
     }
 }

@@ -36,7 +36,7 @@ pub use recording_check::{check_recording, check_recording_text, RecordingCheck}
 pub use recording_server::{RecordingServer, Tick, FAULT_RECORD_COLUMNS};
 pub use registry::regress_registry;
 pub use regress_scenario::{Expectation, PairFault, RegressKind, RegressScenario};
-pub use report::{json, passed, table};
+pub use report::{failure, json, passed, table};
 pub use runner::{
     nominal_cycles, run_one, run_regress, scenario_of, select, RegressContext, RegressOptions,
     RegressProgress, ScenarioResult,

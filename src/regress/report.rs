@@ -155,6 +155,14 @@ pub fn passed(r: &ScenarioResult, update: bool) -> bool {
     }
 }
 
+/// The error of a run where some of `results` did not pass ([`passed`] with `update`), or
+/// `None`.
+pub fn failure(results: &[ScenarioResult], update: bool) -> Option<anyhow::Error> {
+    let failed = results.iter().filter(|r| !passed(r, update)).count();
+    (failed > 0)
+        .then(|| anyhow::anyhow!("{failed} of {} regression scenarios failed", results.len()))
+}
+
 /// The results as JSON: per scenario its verdict, figures, comparisons, criteria, error.
 pub fn json(results: &[ScenarioResult], update: bool) -> serde_json::Value {
     let scenarios: Vec<serde_json::Value> = results

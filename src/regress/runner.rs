@@ -27,6 +27,38 @@ pub struct RegressContext {
     pub controller_binary: Option<PathBuf>,
 }
 
+impl RegressContext {
+    /// The context of a run reading goldens from `<fixtures>/golden` and recording into a new
+    /// `<out>/regress-<UTC now>/` (created), with `controller_binary` for the SIGKILL scenario.
+    /// An error if the golden folder is missing (unless `update`, which writes it).
+    pub fn create(
+        fixtures: &Path,
+        out: &Path,
+        update: bool,
+        controller_binary: Option<PathBuf>,
+    ) -> anyhow::Result<Self> {
+        use anyhow::Context;
+        let golden_dir = fixtures.join("golden");
+        if !golden_dir.is_dir() && !update {
+            anyhow::bail!(
+                "{} is not a folder (run from the repository root, or pass --fixtures)",
+                golden_dir.display()
+            );
+        }
+        let out_dir = out.join(format!(
+            "regress-{}",
+            crate::run_folder::utc_timestamp(std::time::SystemTime::now())
+        ));
+        std::fs::create_dir_all(&out_dir)
+            .with_context(|| format!("creating {}", out_dir.display()))?;
+        Ok(Self {
+            golden_dir,
+            out_dir,
+            controller_binary,
+        })
+    }
+}
+
 /// Which scenarios and what to do with the goldens.
 #[derive(Debug, Clone, Default)]
 pub struct RegressOptions {
@@ -213,5 +245,36 @@ fn finish_golden(result: &mut ScenarioResult, golden_dir: &Path, update: bool) {
     match old {
         Ok(golden) => result.comparisons = compare(&golden, &result.figures),
         Err(e) => result.error = Some(e.to_string()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_context_needs_goldens_unless_it_writes_them() {
+        let root =
+            std::env::temp_dir().join(format!("cuebench-regress-ctx-{}", std::process::id()));
+        let fixtures = root.join("fixtures");
+        let out = root.join("runs");
+        let e = RegressContext::create(&fixtures, &out, false, None).unwrap_err();
+        assert!(e.to_string().contains("golden is not a folder"), "{e}");
+        assert!(!out.exists(), "nothing is created before the check");
+        let c = RegressContext::create(&fixtures, &out, true, None).unwrap();
+        assert_eq!(c.golden_dir, fixtures.join("golden"));
+        assert!(c.out_dir.is_dir() && c.out_dir.parent() == Some(out.as_path()));
+        let name = c
+            .out_dir
+            .file_name()
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
+        // `regress-` and a UTC stamp YYYYMMDDTHHMMSSZ.
+        assert!(
+            name.starts_with("regress-") && name.len() == 8 + 16,
+            "{name}"
+        );
+        let _ = std::fs::remove_dir_all(root);
     }
 }
