@@ -87,6 +87,7 @@ impl RowLayout {
     }
 
     /// The bounds of every row; false if a pair is inverted or not a number (an empty box).
+    #[inline(always)]
     pub fn bounds(&self, qp: &StageQp, lo: &mut [f64], hi: &mut [f64]) -> bool {
         let (s, b) = (self.state_start(), self.brake_start());
         for k in 0..self.n {
@@ -109,6 +110,7 @@ impl RowLayout {
     }
 
     /// c'w of every row at (x, u).
+    #[inline(always)]
     pub fn eval(&self, qp: &StageQp, x: &[StateVector], u: &[InputVector], out: &mut [f64]) {
         let (s, b) = (self.state_start(), self.brake_start());
         for k in 0..self.n {
@@ -126,7 +128,7 @@ impl RowLayout {
     }
 
     /// c_r'w of row `r` at (x, u).
-    #[inline]
+    #[inline(always)]
     pub fn value(&self, qp: &StageQp, r: usize, x: &[StateVector], u: &[InputVector]) -> f64 {
         let row = self.decode(r);
         match row.kind {
@@ -137,6 +139,7 @@ impl RowLayout {
     }
 
     /// Row `r` as linear terms: its stage k and c_r's parts on x_k and on u_k.
+    #[inline(always)]
     pub fn row_terms(&self, qp: &StageQp, r: usize) -> (usize, StateVector, InputVector) {
         let row = self.decode(r);
         let (mut x, mut u) = (StateVector::zeros(), InputVector::zeros());
@@ -153,6 +156,7 @@ impl RowLayout {
     }
 
     /// The multipliers of `sol` in row order (non-finite entries as 0).
+    #[inline(always)]
     pub fn gather_duals(&self, sol: &QpSolution, out: &mut [f64]) {
         let (s, b) = (self.state_start(), self.brake_start());
         for k in 0..self.n {
@@ -172,6 +176,7 @@ impl RowLayout {
     }
 
     /// The multipliers in row order back into `sol` (entry 0 of the state duals is zero).
+    #[inline(always)]
     pub fn scatter_duals(&self, lambda: &[f64], sol: &mut QpSolution) {
         let (s, b) = (self.state_start(), self.brake_start());
         for k in 0..self.n {
@@ -188,6 +193,7 @@ impl RowLayout {
     }
 
     /// The per-row Hessian shifts `per_row` (μ_r of an active row, 0 elsewhere) into `shift`.
+    #[inline(always)]
     pub fn scatter_shift(&self, per_row: &[f64], shift: &mut HessianShift) {
         let (s, b) = (self.state_start(), self.brake_start());
         let pick = |r: usize| per_row[r];
@@ -205,6 +211,7 @@ impl RowLayout {
     }
 
     /// Linear terms Σ_active (λ_r − μ_r·bound_r)·c_r (the bound on the side the row is out of).
+    #[inline(always)]
     pub fn scatter_linear(
         &self,
         qp: &StageQp,

@@ -27,6 +27,7 @@ use crate::admm_solver::row_weight;
 use crate::alm_rows::{RowArrays, RowLayout};
 use crate::clock::Clock;
 use crate::dims::*;
+use crate::mat_vec::{self, dot};
 use crate::qp::{QpSolution, StageQp};
 use crate::riccati::{HessianShift, Riccati};
 use crate::solver::{SolveReport, SolveStatus, SolveTimer, TimedQpSolver};
@@ -97,6 +98,10 @@ pub const MAX_CORRECTIONS: usize = 12;
 
 /// The first bracket of the line search: τ ∈ [0, 4] (the Newton point is τ = 1).
 const LINE_SEARCH_START_MAX: f64 = 4.0;
+
+/// Rows per chunk of the per-row passes that look for a rare event (a changed row): each chunk
+/// is one branch-free pass, checked once.
+const ROW_CHUNK: usize = 256;
 
 /// −1 below the lower bound, +1 above the upper bound, 0 inside.
 #[inline]
@@ -227,6 +232,7 @@ impl AlmSolver {
 
     /// Sets up the rows of `qp` (bounds, initial penalties) and their warm-start multipliers
     /// from `sol`; false if a bound pair is inverted (an empty box: infeasible).
+    #[inline(always)]
     fn collect_rows(&mut self, qp: &StageQp, sol: &QpSolution) -> bool {
         let mu0 = self.settings.penalty;
         self.layout = RowLayout::new(qp.stages());
@@ -267,6 +273,7 @@ impl AlmSolver {
     }
 
     /// λ/μ of every row after a change of the multipliers or penalties.
+    #[inline(always)]
     fn update_lambda_mu(&mut self) {
         for ((q, &l), &mu) in self.lambda_mu.iter_mut().zip(&self.lambda).zip(&self.mu) {
             *q = l / mu;
@@ -276,49 +283,88 @@ impl AlmSolver {
     /// The active pattern at c'w = `cw` for the current multipliers and, in the same pass, the
     /// rows whose Hessian term (pattern and penalty) differs from the factorised one
     /// (`changed`; `changes_fit` false once there are more than [`MAX_CORRECTIONS`]).
+    #[inline(always)]
     fn pattern(&mut self) {
         self.update_rows(None);
     }
 
     /// c'w ← c'w + τ·(c'w_newton − c'w), then [`Self::pattern`] there, in one pass.
+    #[inline(always)]
     fn advance_rows(&mut self, tau: f64) {
         self.update_rows(Some(tau));
     }
 
+    #[inline(always)]
     fn update_rows(&mut self, tau: Option<f64>) {
         self.changed.clear();
         let mut fit = true;
-        let changed = &mut self.changed;
-        for (j, (((c, &cn), (a, &q)), ((&lo, &hi), (&mu, &then)))) in self
-            .cw
-            .iter_mut()
-            .zip(&self.cw_newton)
-            .zip(self.active.iter_mut().zip(&self.lambda_mu))
-            .zip(
-                self.lo
-                    .iter()
-                    .zip(&self.hi)
-                    .zip(self.mu.iter().zip(&self.shift_factored)),
-            )
-            .enumerate()
-        {
-            if let Some(tau) = tau {
-                *c += (cn - *c) * tau;
+        let m = self.cw.len();
+        let mut start = 0;
+        while start < m {
+            let end = (start + ROW_CHUNK).min(m);
+            let cw = &mut self.cw[start..end];
+            let active = &mut self.active[start..end];
+            let (cn, q) = (&self.cw_newton[start..end], &self.lambda_mu[start..end]);
+            let (lo, hi) = (&self.lo[start..end], &self.hi[start..end]);
+            let (mu, then) = (&self.mu[start..end], &self.shift_factored[start..end]);
+            // Branch-free over the chunk (it vectorises); the rare chunk with a changed row is
+            // scanned again for it.
+            let mut differs = false;
+            for (((c, &cn), (a, &q)), ((&lo, &hi), (&mu, &then))) in cw
+                .iter_mut()
+                .zip(cn)
+                .zip(active.iter_mut().zip(q))
+                .zip(lo.iter().zip(hi).zip(mu.iter().zip(then)))
+            {
+                if let Some(tau) = tau {
+                    *c += (cn - *c) * tau;
+                }
+                *a = side(*c + q, lo, hi);
+                let now = if *a != 0 { mu } else { 0.0 };
+                differs |= now != then;
             }
-            *a = side(*c + q, lo, hi);
-            let now = if *a != 0 { mu } else { 0.0 };
-            if now != then {
-                if changed.len() == MAX_CORRECTIONS {
-                    fit = false;
-                } else {
-                    changed.push((j, now - then));
+            if differs {
+                for (i, ((&a, &mu), &then)) in active.iter().zip(mu).zip(then).enumerate() {
+                    let now = if a != 0 { mu } else { 0.0 };
+                    if now != then {
+                        if self.changed.len() == MAX_CORRECTIONS {
+                            fit = false;
+                        } else {
+                            self.changed.push((start + i, now - then));
+                        }
+                    }
                 }
             }
+            start = end;
         }
         self.changes_fit = fit;
     }
 
+    /// Whether the active pattern at the Newton point (`cw_newton`) is the current one.
+    #[inline(always)]
+    fn newton_pattern_unchanged(&self) -> bool {
+        let m = self.cw.len();
+        let mut start = 0;
+        while start < m {
+            let end = (start + ROW_CHUNK).min(m);
+            let (cn, q) = (&self.cw_newton[start..end], &self.lambda_mu[start..end]);
+            let (lo, hi) = (&self.lo[start..end], &self.hi[start..end]);
+            let a = &self.active[start..end];
+            // No early exit within a chunk: the pass vectorises.
+            let mut differs = false;
+            for (((&c, &q), &a), (&lo, &hi)) in cn.iter().zip(q).zip(a).zip(lo.iter().zip(hi)) {
+                differs |= side(c + q, lo, hi) != a;
+            }
+            if differs {
+                return false;
+            }
+            start = end;
+        }
+        true
+    }
+
     /// Linear terms (λ_i − μ_i·bound_i)·c_i of the active rows into (lin_x, lin_u).
+    #[inline(always)]
     fn set_linear_terms(&mut self, qp: &StageQp) {
         let rows = RowArrays {
             active: &self.active,
@@ -332,20 +378,23 @@ impl AlmSolver {
     }
 
     /// d'H_f d of the cost's Hessian for the step d = (xt − x, ut − u) (d_x0 = 0).
+    #[inline(always)]
     fn curvature(&self, qp: &StageQp, sol: &QpSolution) -> f64 {
         let n = qp.stages();
         let mut c = 0.0;
         for k in 0..n {
             let cost = &qp.cost[k];
             let du = self.ut[k] - sol.u[k];
-            c += du.dot(&(cost.r * du));
+            c += dot(&du.data.0[0], &mat_vec::mul(&cost.r, &du).data.0[0]);
             if k > 0 {
                 let dx = self.xt[k] - sol.x[k];
-                c += dx.dot(&(cost.q * dx)) + 2.0 * dx.dot(&(cost.s * du));
+                let dx_a = &dx.data.0[0];
+                c += dot(dx_a, &mat_vec::mul(&cost.q, &dx).data.0[0])
+                    + 2.0 * dot(dx_a, &mat_vec::mul(&cost.s, &du).data.0[0]);
             }
         }
         let dx = self.xt[n] - sol.x[n];
-        c + dx.dot(&(qp.terminal_q * dx))
+        c + dot(&dx.data.0[0], &mat_vec::mul(&qp.terminal_q, &dx).data.0[0])
     }
 
     /// Collects the rows that can contribute to φ' for τ ∈ [0, τ_max] (those outside their box
@@ -353,6 +402,7 @@ impl AlmSolver {
     /// and in the same pass returns `g` − Σ_active μ s (s + e₀). With `g` = −d'H_f d that is f's
     /// directional derivative along the step from the model's optimality: m'(1) = 0 with
     /// m'' = d'Hd + Σ_active μ s², so f'(0) = −m'' − Σ_active μ s e₀.
+    #[inline(always)]
     fn collect_line_rows(&mut self, tau_max: f64, mut g: f64) -> f64 {
         self.line_rows.clear();
         for (((((&c, &cn), &q), &mu), &a), (&lo, &hi)) in self
@@ -383,6 +433,7 @@ impl AlmSolver {
     /// φ'(τ) along the step from the current iterate to the Newton point, and its slope, where
     /// `g0` is f's directional derivative and `curv` its curvature along the step (rows from
     /// [`Self::collect_line_rows`]).
+    #[inline(always)]
     fn derivative(&self, tau: f64, g0: f64, curv: f64) -> (f64, f64) {
         let (mut g, mut slope) = (g0 + tau * curv, curv);
         for &[v0, s, lo, hi, mu] in &self.line_rows {
@@ -400,6 +451,7 @@ impl AlmSolver {
     /// nondecreasing piecewise linear φ'. Returns None when the step is no descent direction.
     /// The rows must have been collected for τ_max = [`LINE_SEARCH_START_MAX`] (the pass that
     /// gave `g0`).
+    #[inline(always)]
     fn line_search(&mut self, g0: f64, curv: f64) -> Option<f64> {
         let mut tau_max = LINE_SEARCH_START_MAX;
         let (g_start, _) = self.derivative(0.0, g0, curv);
@@ -441,6 +493,7 @@ impl AlmSolver {
     }
 
     /// Factorises the Hessian of the current model; drops the correction columns.
+    #[inline(always)]
     fn refactor(&mut self, qp: &StageQp) -> bool {
         for ((f, &a), &mu) in self
             .shift_factored
@@ -478,6 +531,7 @@ impl AlmSolver {
     }
 
     /// Ensures a correction column for every changed row (one homogeneous solve each).
+    #[inline(always)]
     fn ensure_columns(&mut self, qp: &StageQp) {
         for c in 0..self.changed.len() {
             let j = self.changed[c].0;
@@ -504,6 +558,7 @@ impl AlmSolver {
     /// Corrects the Newton point of the factorised model (in xt, ut) to the current model's:
     /// with H = H_f + Σ_j σ_j c_j c_j', w = a + Σ_j σ_j t_j w_j where (I − EΣ)t = C'a and
     /// E_ij = c_i'w_j. Returns false if the small system is singular.
+    #[inline(always)]
     fn apply_correction(&mut self, qp: &StageQp) -> bool {
         let r = self.changed.len();
         if r == 0 {
@@ -549,6 +604,7 @@ impl AlmSolver {
     }
 
     /// The multipliers back into the solution (zero on rows without a finite bound).
+    #[inline(always)]
     fn store_duals(&self, sol: &mut QpSolution) {
         self.layout.scatter_duals(&self.lambda, sol);
     }
@@ -560,6 +616,41 @@ impl TimedQpSolver for AlmSolver {
     }
 
     fn solve_timed(&mut self, qp: &StageQp, sol: &mut QpSolution, t: &SolveTimer) -> SolveReport {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+                // SAFETY: the CPU supports the features the function is compiled for.
+                return unsafe { self.solve_avx2_fma(qp, sol, t) };
+            }
+        }
+        self.solve_portable(qp, sol, t)
+    }
+}
+
+impl AlmSolver {
+    /// [`TimedQpSolver::solve_timed`] compiled for AVX2 and FMA, with the per-row passes and
+    /// the Riccati solves inlined into it (chosen at run time when the CPU has them; the same
+    /// arithmetic: Rust never fuses a multiply and an add or reorders a sum on its own, so the
+    /// iterates are bit for bit those of [`Self::solve_portable`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn solve_avx2_fma(
+        &mut self,
+        qp: &StageQp,
+        sol: &mut QpSolution,
+        t: &SolveTimer,
+    ) -> SolveReport {
+        self.solve_portable(qp, sol, t)
+    }
+
+    /// The solve for the baseline target (see [`Self::solve_avx2_fma`]).
+    #[inline(always)]
+    fn solve_portable(
+        &mut self,
+        qp: &StageQp,
+        sol: &mut QpSolution,
+        t: &SolveTimer,
+    ) -> SolveReport {
         let (clock, budget, start) = (t.clock(), t.budget(), t.start());
         let finish = |r, status| t.finish(r, status);
         let n = qp.stages();
@@ -663,13 +754,7 @@ impl TimedQpSolver for AlmSolver {
                 // Same pattern at the Newton point as in the model: φ equals the model along the
                 // whole step (each row's pattern is convex along a line), so the Newton point is
                 // the exact minimiser.
-                let same = self
-                    .cw_newton
-                    .iter()
-                    .zip(&self.lambda_mu)
-                    .zip(&self.active)
-                    .zip(self.lo.iter().zip(&self.hi))
-                    .all(|(((&c, &q), &a), (&lo, &hi))| side(c + q, lo, hi) == a);
+                let same = self.newton_pattern_unchanged();
                 let tau = if same {
                     inner_done = true;
                     1.0

@@ -13,6 +13,7 @@ pub mod cms_output_model;
 pub mod config;
 pub mod dims;
 pub mod grid;
+mod mat_vec;
 pub mod oscillation_model;
 pub mod output_model;
 pub mod qp;

@@ -10,6 +10,7 @@
 use nalgebra::{SMatrix, SVector};
 
 use crate::dims::*;
+use crate::mat_vec;
 
 /// Whether every number passed to [`FiniteCheck::add`] is finite, in vectorisable passes: it
 /// accumulates v·0, which is 0 for a finite v and NaN for ±∞ or NaN (no overflow, no branch per
@@ -68,7 +69,7 @@ pub struct StageDynamics {
 
 impl StageDynamics {
     /// x⁺ = A x + B u + c.
-    #[inline]
+    #[inline(always)]
     pub fn apply(&self, x: &StateVector, u: &InputVector) -> StateVector {
         let mut out = self.apply_linear(x, u);
         let mut o = out.fixed_rows_mut::<N_OM>(IO);
@@ -77,7 +78,7 @@ impl StageDynamics {
     }
 
     /// A x + B u (the affine term left out).
-    #[inline]
+    #[inline(always)]
     pub fn apply_linear(&self, x: &StateVector, u: &InputVector) -> StateVector {
         let dt = self.dt;
         let mut out = StateVector::zeros();
@@ -85,16 +86,17 @@ impl StageDynamics {
             out[i] = x[i] + dt * x[IV + i] + 0.5 * dt * dt * u[i];
             out[IV + i] = x[IV + i] + dt * u[i];
         }
-        let o = self.a_om * x + self.b_om * u;
+        let o = mat_vec::mul(&self.a_om, x) + mat_vec::mul(&self.b_om, u);
         out.fixed_rows_mut::<N_OM>(IO).copy_from(&o);
         out
     }
 
     /// A'v.
-    #[inline]
+    #[inline(always)]
     pub fn at_mul(&self, v: &StateVector) -> StateVector {
-        let vo = v.fixed_rows::<N_OM>(IO);
-        let mut out = self.a_om.tr_mul(&vo);
+        let mut vo = OmVector::zeros();
+        vo.copy_from_slice(&v.as_slice()[IO..]);
+        let mut out = mat_vec::tr_mul(&self.a_om, &vo);
         for i in 0..N_AXES {
             out[i] += v[i];
             out[IV + i] += self.dt * v[i] + v[IV + i];
@@ -103,10 +105,11 @@ impl StageDynamics {
     }
 
     /// B'v.
-    #[inline]
+    #[inline(always)]
     pub fn bt_mul(&self, v: &StateVector) -> InputVector {
-        let vo = v.fixed_rows::<N_OM>(IO);
-        let mut out = self.b_om.tr_mul(&vo);
+        let mut vo = OmVector::zeros();
+        vo.copy_from_slice(&v.as_slice()[IO..]);
+        let mut out = mat_vec::tr_mul(&self.b_om, &vo);
         let (h, dt) = (0.5 * self.dt * self.dt, self.dt);
         for i in 0..N_AXES {
             out[i] += h * v[i] + dt * v[IV + i];
@@ -283,6 +286,7 @@ impl StageQp {
     }
 
     /// C_x'y of state k: the state-box and braking-row multipliers of `sol` mapped to x_k.
+    #[inline(always)]
     pub fn state_constraint_transpose(&self, sol: &QpSolution, k: usize) -> StateVector {
         let mut v = sol.dual_x[k];
         for (row, &y) in self.state[k].brake.iter().zip(sol.dual_brake[k].iter()) {
@@ -297,6 +301,7 @@ impl StageQp {
     /// Input stationarity of (x, u, multipliers) in `sol`: the largest |∂L/∂u_k| (∞-norm), with
     /// the dynamics multipliers from the adjoint recursion (which makes the state stationarity
     /// exact), and its scale, the largest term of the residual (OSQP: max(‖Px‖, ‖A'y‖, ‖q‖)).
+    #[inline(always)]
     pub fn stationarity(&self, sol: &QpSolution) -> (f64, f64) {
         let n = self.stages();
         let (mut res, mut scale) = (0.0_f64, 0.0_f64);
@@ -306,14 +311,14 @@ impl StageQp {
         for k in (0..n).rev() {
             let c = &self.cost[k];
             let (x, u) = (&sol.x[k], &sol.u[k]);
-            let grad_u = c.s.tr_mul(x) + c.r * u + c.rv;
+            let grad_u = mat_vec::tr_mul(&c.s, x) + mat_vec::mul(&c.r, u) + c.rv;
             let cty = sol.dual_u[k];
             let btnu = self.dynamics[k].bt_mul(&nu);
             res = res.max((grad_u + cty + btnu).amax());
             scale = scale.max(grad_u.amax()).max(cty.amax()).max(btnu.amax());
             if k > 0 {
-                nu = c.q * x
-                    + c.s * u
+                nu = mat_vec::mul(&c.q, x)
+                    + mat_vec::mul(&c.s, u)
                     + c.qv
                     + self.state_constraint_transpose(sol, k)
                     + self.dynamics[k].at_mul(&nu);

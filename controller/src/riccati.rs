@@ -14,6 +14,7 @@
 use nalgebra::SVector;
 
 use crate::dims::*;
+use crate::mat_vec;
 use crate::qp::{BrakeRow, StageQp};
 
 /// Per-stage Hessian shifts added to the QP's own Hessian before factorising.
@@ -60,7 +61,7 @@ impl InputCholesky {
     };
 
     /// d ← H_uu⁻¹d = L'⁻¹L⁻¹d.
-    #[inline]
+    #[inline(always)]
     fn solve(&self, d: &mut InputVector) {
         for i in 0..NU {
             let mut v = d[i];
@@ -450,6 +451,7 @@ impl Riccati {
 
     /// Solves the factorised problem with extra linear terms `lin_x` (k = 0..N) and `lin_u`
     /// (k = 0..N−1) added to the QP's own, from the QP's x_0; writes x (N+1) and u (N).
+    #[inline(always)]
     pub fn solve(
         &mut self,
         qp: &StageQp,
@@ -470,12 +472,12 @@ impl Riccati {
             self.feedforward[k] = -d;
             if k > 0 {
                 let hx = cost.qv + lin_x[k] + dynamics.at_mul(&pc);
-                p = hx + self.gain[k].tr_mul(&hu);
+                p = hx + mat_vec::tr_mul(&self.gain[k], &hu);
             }
         }
         x[0] = qp.x0;
         for k in 0..n {
-            let uk = self.gain[k] * x[k] + self.feedforward[k];
+            let uk = mat_vec::mul(&self.gain[k], &x[k]) + self.feedforward[k];
             u[k] = uk;
             x[k + 1] = qp.dynamics[k].apply(&x[k], &uk);
         }
@@ -488,6 +490,7 @@ impl Riccati {
     /// and `lin_u` on u_`stage` (zero for `stage` = N). Writes the minimiser −G·c, with G the
     /// dynamics-constrained inverse of the factorised Hessian (a low-rank correction's column);
     /// the backward pass starts at `stage`, since nothing above it carries a linear term.
+    #[inline(always)]
     pub fn solve_homogeneous(
         &mut self,
         qp: &StageQp,
@@ -522,12 +525,12 @@ impl Riccati {
                 if k == top {
                     hx += lin_x;
                 }
-                p = hx + self.gain[k].tr_mul(&hu);
+                p = hx + mat_vec::tr_mul(&self.gain[k], &hu);
             }
         }
         x[0] = StateVector::zeros();
         for k in 0..n {
-            let uk = self.gain[k] * x[k] + self.feedforward[k];
+            let uk = mat_vec::mul(&self.gain[k], &x[k]) + self.feedforward[k];
             u[k] = uk;
             x[k + 1] = qp.dynamics[k].apply_linear(&x[k], &uk);
         }
