@@ -242,9 +242,6 @@ impl From<&models::oscillation::OscillationModel> for OscillationModelParameters
     }
 }
 
-/// Default of [`FallbackSettings::braking_ramp`] (s).
-pub const DEFAULT_BRAKING_RAMP: f64 = 0.5;
-
 /// Fallback behaviour on a failed solve (anything but converged).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -267,8 +264,10 @@ pub struct FallbackSettings {
     /// (so a full braking deceleration is reached in this time), and ease it back to zero as
     /// the axis comes to rest, instead of switching to the braking acceleration (0.9·a_max on
     /// every moving axis) in one cycle. The position limits still get the deceleration they
-    /// need at once. Default 0.5 s: braking changes no set-point faster than a_max/0.5 s⁻¹,
-    /// below the jerk of the solved plans it replaces; 0: the unramped braking plan.
+    /// need at once. 0 (default): the unramped braking plan. Not the default because a ramp
+    /// can carry the state past the QP's braking chords at a_b = 0.9·a_max (the filter keeps
+    /// it stoppable at a_max only), so the next QPs are infeasible until the axes stop
+    /// (`controller/tests/solver_agreement.rs`' recorded QPs with a 0.5 s ramp).
     pub braking_ramp: f64,
 }
 
@@ -277,7 +276,7 @@ impl Default for FallbackSettings {
         Self {
             cycles_before_braking: 5,
             apply_iterate: true,
-            braking_ramp: DEFAULT_BRAKING_RAMP,
+            braking_ramp: 0.0,
         }
     }
 }

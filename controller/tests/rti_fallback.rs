@@ -54,7 +54,7 @@ fn lateral_reference(t: f64) -> OutputVector {
 fn failures_follow_shifted_plan_then_brake() {
     let n = 30;
     let mut config = common::config_with_horizon(n);
-    // The unramped braking plan (the default ramped one: the test below).
+    // The unramped braking plan (the default; the ramped one: the test below).
     config.fallback.braking_ramp = 0.0;
     let neutral = common::neutral_axes(&config);
     let good = 60;
