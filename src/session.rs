@@ -37,14 +37,13 @@ pub struct SessionParts {
 }
 
 impl SessionParts {
-    /// The typed sections of `scenario` (already checked when it was loaded, see
+    /// The typed sections of `scenario` (checked when it was loaded, see
     /// `scenario::consistency`).
     pub fn from_scenario(scenario: &Scenario) -> anyhow::Result<Self> {
-        let (mpc, plant) = scenario.controller_and_plant()?;
         Ok(Self {
             cms: Cms::default_fixture(),
-            plant,
-            mpc,
+            plant: scenario.plant.clone(),
+            mpc: scenario.controller.mpmca.clone(),
         })
     }
 }

@@ -27,6 +27,33 @@ pub struct CollisionConfig {
     pub excluded_links: Vec<String>,
 }
 
+impl CollisionConfig {
+    /// Checks the threshold and that every excluded link is a link of `cms`; returns the
+    /// excluded links' indices in the model.
+    pub(crate) fn validate(&self, cms: &Cms) -> Result<Vec<usize>, PlantError> {
+        if !(self.clearance_stop_m.is_finite() && self.clearance_stop_m >= 0.0) {
+            return Err(PlantError::Config {
+                field: "collision.clearance_stop_m".into(),
+                message: format!("must be finite and ≥ 0 m, got {}", self.clearance_stop_m),
+            });
+        }
+        let model = cms.model();
+        let mut excluded = Vec::new();
+        for name in &self.excluded_links {
+            match model.links.iter().position(|l| &l.name == name) {
+                Some(i) => excluded.push(i),
+                None => {
+                    return Err(PlantError::Config {
+                        field: "collision.excluded_links".into(),
+                        message: format!("`{name}` is not a link of {}", model.source),
+                    })
+                }
+            }
+        }
+        Ok(excluded)
+    }
+}
+
 impl Default for CollisionConfig {
     fn default() -> Self {
         CollisionConfig {
@@ -100,24 +127,7 @@ impl ClearanceMonitor {
         config: &CollisionConfig,
     ) -> Result<ClearanceMonitor, PlantError> {
         let model = cms.model();
-        if !(config.clearance_stop_m.is_finite() && config.clearance_stop_m >= 0.0) {
-            return Err(PlantError::Config {
-                field: "collision.clearance_stop_m".into(),
-                message: format!("must be finite and ≥ 0, got {}", config.clearance_stop_m),
-            });
-        }
-        let mut excluded = Vec::new();
-        for name in &config.excluded_links {
-            match model.links.iter().position(|l| &l.name == name) {
-                Some(i) => excluded.push(i),
-                None => {
-                    return Err(PlantError::Config {
-                        field: "collision.excluded_links".into(),
-                        message: format!("`{name}` is not a link of {}", model.source),
-                    })
-                }
-            }
-        }
+        let excluded = config.validate(cms)?;
         let shapes: Vec<PlacedShape> = layout
             .shapes
             .iter()

@@ -6,7 +6,7 @@ pub enum PlantError {
     /// A configuration field is out of range.
     #[error("plant configuration field `{field}`: {message}")]
     Config {
-        /// Dotted path of the field, e.g. `mount.axes[1] (y).damping_ratio`.
+        /// Dotted path of the field, e.g. `mount.axes[1].damping_ratio`.
         field: String,
         /// What is wrong and what is allowed.
         message: String,

@@ -20,8 +20,10 @@ use models::identification::OmCoefficients;
 /// Names of the six mount axes, in order.
 pub const MOUNT_AXIS_NAMES: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
 
-/// One mount axis as a second-order mode: natural frequency and damping ratio.
+/// One mount axis as a second-order mode: natural frequency and damping ratio (both keys
+/// required in a scenario's `[plant.mount]`, no defaults per mode).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct MountMode {
     /// Undamped natural frequency ω (rad/s), > 0.
     pub frequency_rad_s: f64,
@@ -127,21 +129,21 @@ pub(crate) fn discrete_gains(
     let name = MOUNT_AXIS_NAMES[axis];
     if !(w.is_finite() && w > 0.0) {
         return Err(PlantError::Config {
-            field: format!("mount.axes[{axis}] ({name}).frequency_rad_s"),
-            message: format!("must be finite and > 0, got {w}"),
+            field: format!("mount.axes[{axis}].frequency_rad_s"),
+            message: format!("({name} axis) must be finite and > 0, got {w}"),
         });
     }
     if !(zeta.is_finite() && (0.0..1.0).contains(&zeta)) {
         return Err(PlantError::Config {
-            field: format!("mount.axes[{axis}] ({name}).damping_ratio"),
-            message: format!("must be in [0, 1), got {zeta}"),
+            field: format!("mount.axes[{axis}].damping_ratio"),
+            message: format!("({name} axis) must be in [0, 1), got {zeta}"),
         });
     }
     let wd = w * (1.0 - zeta * zeta).sqrt();
     if wd * dt >= std::f64::consts::FRAC_PI_2 {
         return Err(PlantError::Config {
-            field: format!("mount.axes[{axis}] ({name}).frequency_rad_s"),
-            message: format!("{w} rad/s is too high for the {dt} s physics step"),
+            field: format!("mount.axes[{axis}].frequency_rad_s"),
+            message: format!("({name} axis) {w} rad/s is too high for the {dt} s physics step"),
         });
     }
     let r = (-zeta * w * dt).exp();
@@ -149,9 +151,9 @@ pub(crate) fn discrete_gains(
     let k_dt2 = mass * (1.0 / (r * r) - 1.0) - c_dt;
     if c_dt < 0.0 || k_dt2 <= 0.0 {
         return Err(PlantError::Config {
-            field: format!("mount.axes[{axis}] ({name}).damping_ratio"),
+            field: format!("mount.axes[{axis}].damping_ratio"),
             message: format!(
-                "ζ = {zeta} at ω = {w} rad/s is below the implicit integrator's own damping \
+                "({name} axis) ζ = {zeta} at ω = {w} rad/s is below the implicit integrator's own damping \
                  (about ωΔt/2 = {:.4}); raise ζ or lower ω",
                 w * dt / 2.0
             ),
@@ -238,6 +240,10 @@ mod tests {
             damping_ratio: 0.05,
         };
         let e = discrete_gains(&mode, 1.0, 1e-3, 2).unwrap_err();
-        assert!(e.to_string().contains("mount.axes[2] (z)"), "{e}");
+        let text = e.to_string();
+        assert!(
+            text.contains("`mount.axes[2].damping_ratio`") && text.contains("(z axis)"),
+            "{text}"
+        );
     }
 }

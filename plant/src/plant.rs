@@ -49,21 +49,13 @@ pub struct Plant {
 impl Plant {
     /// Builds the emulator for `cms` at rest at `config.initial_position` (default x̂).
     pub fn new(cms: &Cms, config: PlantConfig) -> Result<Plant, PlantError> {
+        config.validate(cms)?;
         let delay_steps = config.delay_steps()?;
-        config.servo.validate()?;
-        config.safety.validate()?;
-        config.imu.validate(config.step_s)?;
         let limits = *cms.limits();
         let q0: [f64; N_AXES] = match config.initial_position {
             Some(q) => q,
             None => std::array::from_fn(|i| cms.neutral()[i]),
         };
-        if let Some(v) = limits.position_violation(&AxisVector::from(q0)) {
-            return Err(PlantError::Config {
-                field: format!("initial_position[{}]", v.axis),
-                message: format!("{} is outside [{}, {}]", v.value, v.min, v.max),
-            });
-        }
         let layout = BodyLayout::from_cms(cms)?;
         let (mass, inertia) = layout.mount_inertia();
         let mut gains = [MountGains {

@@ -1,6 +1,6 @@
 //! The emulator's configuration: timing, servo, mount, IMU, safety, collision.
 
-use models::cms::N_AXES;
+use models::cms::{AxisVector, Cms, N_AXES};
 use serde::{Deserialize, Serialize};
 
 use crate::clearance::CollisionConfig;
@@ -53,6 +53,31 @@ impl Default for PlantConfig {
 }
 
 impl PlantConfig {
+    /// Checks every field against its range and the kinematic model `cms` (the initial pose
+    /// inside its position limits, the collision links among its links); the first problem
+    /// found is returned with its dotted field path, e.g. `mount.axes[1].damping_ratio`.
+    /// [`crate::Plant::new`] calls this, and so does a scenario's loader (with the fixture), so
+    /// a bad `[plant]` value fails when the file is read.
+    pub fn validate(&self, cms: &Cms) -> Result<(), PlantError> {
+        self.delay_steps()?;
+        self.servo.validate()?;
+        self.safety.validate()?;
+        self.imu.validate(self.step_s)?;
+        // The mount's discrete gains scale with the mass; whether they exist does not.
+        for (axis, mode) in self.mount.axes.iter().enumerate() {
+            crate::mount::discrete_gains(mode, 1.0, self.step_s, axis)?;
+        }
+        if let Some(q) = self.initial_position {
+            if let Some(v) = cms.limits().position_violation(&AxisVector::from(q)) {
+                return Err(PlantError::Config {
+                    field: format!("initial_position[{}]", v.axis),
+                    message: format!("{} is outside [{}, {}]", v.value, v.min, v.max),
+                });
+            }
+        }
+        self.collision.validate(cms).map(|_| ())
+    }
+
     /// The delay in physics steps, after checking step, cycle and delay.
     pub(crate) fn delay_steps(&self) -> Result<usize, PlantError> {
         let bad = |field: &str, message: String| PlantError::Config {

@@ -5,11 +5,11 @@
 //! - the cycle time: `prediction.dt`, `controller.mpmca.cycle_time` and the plant's
 //!   `plant.step_s × plant.cycle_steps` (s).
 //!
-//! The `[controller.mpmca]`, `[controller.solver]` and `[plant]` sections are also validated
-//! here (ranges), so a bad value fails at load time, not after a minute of set-up.
+//! The typed `[controller.mpmca]`, `[controller.solver]` and `[plant]` sections are also
+//! range-checked here, so a bad value fails at load time naming its key (e.g.
+//! `plant.mount.axes[1].damping_ratio`), not after a minute of set-up.
 
-use controller::MpcConfig;
-use plant::PlantConfig;
+use models::cms::Cms;
 
 use super::scenario_error::KeyConflict;
 use super::{Scenario, ScenarioError};
@@ -18,18 +18,26 @@ use super::{Scenario, ScenarioError};
 const CYCLE_TOLERANCE_S: f64 = 1e-9;
 
 impl Scenario {
-    /// The typed `[controller.mpmca]` and `[plant]` sections, range-checked and consistent
-    /// with `[prediction]` (see the module doc); `[controller.solver]` range-checked. Called by the loader; sessions call it again
-    /// to get the typed values.
-    pub fn controller_and_plant(&self) -> Result<(MpcConfig, PlantConfig), ScenarioError> {
-        let mpc: MpcConfig = self.section("controller.mpmca")?;
+    /// Range checks of the typed `[controller.mpmca]`, `[controller.solver]` and `[plant]`
+    /// (the plant's against the kinematic fixture every session uses) and their consistency
+    /// with `[prediction]` (see the module doc). Called by the loader.
+    pub(super) fn check_typed_sections(&self) -> Result<(), ScenarioError> {
+        let mpc = &self.controller.mpmca;
         mpc.validate().map_err(|e| {
             self.key_error(&format!("controller.mpmca.{}", e.field), e.reason.clone())
         })?;
         self.controller.solver.validate().map_err(|e| {
             self.key_error(&format!("controller.solver.{}", e.field), e.reason.clone())
         })?;
-        let plant: PlantConfig = self.section("plant")?;
+        let plant = &self.plant;
+        plant
+            .validate(&Cms::default_fixture())
+            .map_err(|e| match e {
+                plant::PlantError::Config { field, message } => {
+                    self.key_error(&format!("plant.{field}"), message)
+                }
+                other => self.key_error("plant", other.to_string()),
+            })?;
         let p = &self.prediction;
         if p.horizon_steps != mpc.horizon_steps {
             return Err(self.inconsistent(
@@ -59,7 +67,7 @@ impl Scenario {
                 "the plant's RSI cycle is the controller's cycle",
             ));
         }
-        Ok((mpc, plant))
+        Ok(())
     }
 
     fn inconsistent(&self, a: (&str, String), b: (&str, String), rule: &str) -> ScenarioError {

@@ -1,5 +1,6 @@
 //! A scenario: everything one run needs, parsed from the embedded default plus overlays.
 
+use plant::PlantConfig;
 use serde::de::DeserializeOwned;
 use serde::Deserialize;
 
@@ -35,8 +36,10 @@ pub struct Scenario {
     pub prediction: PredictionSettings,
     /// The controller.
     pub controller: ControllerSettings,
-    /// The plant's settings, opaque here: read them with `Scenario::section("plant")`.
-    pub plant: toml::Table,
+    /// The emulated plant (`[plant]`, the emulator's [`PlantConfig`]: every key optional,
+    /// defaults documented on its fields and in `fixtures/scenarios/default.toml`), typed and
+    /// range-checked when the scenario is loaded.
+    pub plant: PlantConfig,
     /// The clock.
     pub clock: ClockSettings,
     /// Where every key came from (for error messages) and the merged table.
@@ -109,7 +112,7 @@ impl Scenario {
             deserialize_at(&origins, &[], toml::Value::Table(origins.merged.clone()))?;
         scenario.origins = origins;
         scenario.validate()?;
-        scenario.controller_and_plant()?;
+        scenario.check_typed_sections()?;
         Ok(scenario)
     }
 
@@ -117,30 +120,6 @@ impl Scenario {
     pub fn default_embedded() -> Scenario {
         // The embedded text is checked by a test; a failure here is a build defect.
         Self::from_layers(Vec::new()).expect("embedded default scenario is valid")
-    }
-
-    /// Deserialises the table at dotted `path` (e.g. `"plant"`, `"controller.mpmca"`) into the
-    /// caller's settings type; errors name the full key path and the file that set it.
-    pub fn section<T: DeserializeOwned>(&self, path: &str) -> Result<T, ScenarioError> {
-        let keys: Vec<String> = path.split('.').map(str::to_string).collect();
-        let mut value = toml::Value::Table(self.origins.merged.clone());
-        for k in &keys {
-            value = match value {
-                toml::Value::Table(mut t) => t.remove(k).ok_or_else(|| ScenarioError::Key {
-                    file: self.origins.file_of(&keys).to_string(),
-                    path: path.to_string(),
-                    message: "no such section".to_string(),
-                })?,
-                _ => {
-                    return Err(ScenarioError::Key {
-                        file: self.origins.file_of(&keys).to_string(),
-                        path: path.to_string(),
-                        message: "not a table".to_string(),
-                    })
-                }
-            };
-        }
-        deserialize_at(&self.origins, &keys, value)
     }
 
     /// Short label of the controller: "mpmca" or "cwa".
@@ -161,25 +140,24 @@ impl Scenario {
     }
 
     /// The scenario that runs, as TOML, complete: the merged layers (the embedded default
-    /// documents every key of the typed sections) with `[controller.mpmca]`,
-    /// `[controller.solver]` and `[plant]` written out from their typed values, every default expanded. Loading this text again
-    /// gives the same scenario (the run folder's `scenario.toml`; test
-    /// `tests/scenario_round_trip.rs`).
+    /// sets every key of the sections without serde defaults) with the typed
+    /// `[controller.mpmca]`, `[controller.solver]` and `[plant]` written back from their values,
+    /// every default expanded. Loading this text again gives the same scenario (the run
+    /// folder's `scenario.toml`; tests `tests/scenario_round_trip.rs` and
+    /// `scenario::tests`).
     pub fn merged_toml(&self) -> String {
         let mut merged = self.origins.merged.clone();
-        if let Ok((mpc, plant)) = self.controller_and_plant() {
-            let typed = |v: Result<toml::Value, toml::ser::Error>| v.ok();
-            if let Some(toml::Value::Table(c)) = merged.get_mut("controller") {
-                if let Some(v) = typed(toml::Value::try_from(&mpc)) {
-                    c.insert("mpmca".to_string(), v);
-                }
-                if let Some(v) = typed(toml::Value::try_from(&self.controller.solver)) {
-                    c.insert("solver".to_string(), v);
-                }
+        let typed = |v: Result<toml::Value, toml::ser::Error>| v.ok();
+        if let Some(toml::Value::Table(c)) = merged.get_mut("controller") {
+            if let Some(v) = typed(toml::Value::try_from(&self.controller.mpmca)) {
+                c.insert("mpmca".to_string(), v);
             }
-            if let Some(v) = typed(toml::Value::try_from(&plant)) {
-                merged.insert("plant".to_string(), v);
+            if let Some(v) = typed(toml::Value::try_from(&self.controller.solver)) {
+                c.insert("solver".to_string(), v);
             }
+        }
+        if let Some(v) = typed(toml::Value::try_from(&self.plant)) {
+            merged.insert("plant".to_string(), v);
         }
         toml::to_string(&merged).unwrap_or_default()
     }

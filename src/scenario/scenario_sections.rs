@@ -1,7 +1,7 @@
 //! The typed sections of a scenario other than `[vehicle]` (which lives with the vehicle).
 
 use controller::washout::CwaSettings;
-use controller::SolverSettings;
+use controller::{MpcConfig, SolverSettings};
 use models::prediction::{EdpSettings, PmpSettings};
 use serde::Deserialize;
 
@@ -49,9 +49,10 @@ pub enum ControllerKind {
 pub struct ControllerSettings {
     /// The controller used.
     pub kind: ControllerKind,
-    /// The MPMCA's settings, opaque here: read them with
-    /// `Scenario::section::<YourConfig>("controller.mpmca")`.
-    pub mpmca: toml::Table,
+    /// The MPMCA's problem (`[controller.mpmca]`, the controller's [`MpcConfig`]: every key
+    /// optional, defaults the paper's Table 1; units in its field docs and in
+    /// `fixtures/scenarios/default.toml`), typed and range-checked when the scenario is loaded.
+    pub mpmca: MpcConfig,
     /// The CWA's settings.
     pub cwa: CwaSettings,
     /// The MPMCA's QP solver and its settings (`[controller.solver]`, default the ALM with

@@ -29,9 +29,10 @@ fn embedded_default_is_the_issue_7_session() {
     assert_eq!(s.prediction.horizon_steps, 409);
     assert_eq!(s.prediction.dt, 0.012);
     assert_eq!(s.controller.kind, ControllerKind::Mpmca);
-    assert!(s.controller.mpmca["oscillation_model"]
-        .as_table()
-        .is_some_and(|t| t.contains_key("included")));
+    assert_eq!(
+        s.controller.mpmca.oscillation_model,
+        controller::config::OscillationModelConfig::default()
+    );
     assert_eq!(s.clock.mode, ClockMode::Lockstep);
     assert_eq!(
         (s.controller_label(), s.prediction_label().as_str()),
@@ -68,8 +69,8 @@ fn every_registered_scenario_loads_and_carries_its_name() {
     assert_eq!(d.vehicle.source, VehicleSource::Doublet);
     assert_eq!(d.vehicle.doublet.channel, Channel::Fz);
     assert_eq!(
-        d.controller.mpmca.get("oscillation_model"),
-        Some(&toml::Value::String("excluded".into()))
+        d.controller.mpmca.oscillation_model,
+        controller::config::OscillationModelConfig::Excluded
     );
     assert_eq!(
         by_name("hover-cwa").unwrap().controller.kind,
@@ -92,10 +93,7 @@ fn a_users_file_overrides_only_what_it_names() {
     assert_eq!(s.prediction.method, PredictionMethod::Edp);
     assert_eq!(s.prediction.edp.alpha, 0.5);
     assert_eq!(s.clock.mode, ClockMode::Realtime);
-    assert_eq!(
-        s.plant.get("transport_delay_s"),
-        Some(&toml::Value::Float(0.05))
-    );
+    assert_eq!(s.plant.transport_delay_s, 0.05);
     // Untouched siblings keep the default file's values.
     assert_eq!(s.vehicle.dt, 0.006);
     assert_eq!(s.vehicle.synthetic.parameter_spread, 0.15);
@@ -184,43 +182,170 @@ fn syntax_error_names_the_file_and_line() {
 }
 
 #[test]
-fn opaque_sections_deserialise_with_named_errors() {
-    // Mirrors the shape of the controller's `MpcConfig::oscillation_model` (an externally
-    // tagged enum), which the integrator deserialises from `controller.mpmca`.
-    #[derive(serde::Deserialize, Debug, PartialEq)]
-    #[serde(rename_all = "snake_case")]
-    enum Om {
-        Included(toml::Table),
-        Excluded,
-    }
-    #[derive(serde::Deserialize, Debug)]
-    #[serde(deny_unknown_fields)]
-    struct Mpmca {
-        oscillation_model: Om,
-    }
+fn the_typed_sections_are_their_owners_types_with_their_defaults() {
+    // Issue 20: `[controller.mpmca]` and `[plant]` are typed when the file is read; the
+    // embedded file sets only the OM (to its default), so both equal the owners' defaults.
     let s = Scenario::default_embedded();
-    // The problem section names no solver (that is `[controller.solver]`): with
-    // `deny_unknown_fields`, a `solver` key left in it would fail here.
-    let m: Mpmca = s.section("controller.mpmca").unwrap();
-    assert_eq!(m.oscillation_model, Om::Included(toml::Table::new()));
+    assert_eq!(s.controller.mpmca, controller::MpcConfig::default());
+    assert_eq!(s.plant, plant::PlantConfig::default());
     let s = from_overlay_str(
-        "[controller.mpmca]\noscillation_model = \"excluded\"\n",
+        "[controller.mpmca]\noscillation_model = \"excluded\"\n[plant.imu]\nseed = 7\n",
         USER,
     )
     .unwrap();
-    let m: Mpmca = s.section("controller.mpmca").unwrap();
-    assert_eq!(m.oscillation_model, Om::Excluded);
-    // A wrong value in `[controller.mpmca]` is found when the scenario is loaded (issue 20),
-    // named with its path and the user's file.
-    match from_overlay_str("[controller.mpmca]\noscillation_model = 1\n", USER) {
-        Err(ScenarioError::Key { file, path, .. }) => {
-            assert_eq!(
-                (file.as_str(), path.as_str()),
-                (USER, "controller.mpmca.oscillation_model")
-            )
-        }
-        other => panic!("expected a key error, got {other:?}"),
+    assert_eq!(
+        s.controller.mpmca.oscillation_model,
+        controller::config::OscillationModelConfig::Excluded
+    );
+    assert_eq!(s.plant.imu.seed, 7);
+    // Untouched siblings keep their defaults.
+    assert_eq!(s.plant.transport_delay_s, 0.048);
+    assert_eq!(s.controller.mpmca.horizon_steps, 409);
+}
+
+#[test]
+fn a_wrong_key_or_type_in_a_typed_section_fails_at_load_naming_file_and_key() {
+    let cases = [
+        // Unknown keys, at every depth.
+        (
+            "[plant.mount]\naxes = [{ frequency_rad_s = 24.2, damping_ratio = 0.13, stiffness = 1.0 },\n\
+             { frequency_rad_s = 21.1, damping_ratio = 0.06 }, { frequency_rad_s = 27.0, damping_ratio = 0.1 },\n\
+             { frequency_rad_s = 60.0, damping_ratio = 0.2 }, { frequency_rad_s = 60.0, damping_ratio = 0.2 },\n\
+             { frequency_rad_s = 60.0, damping_ratio = 0.2 }]\n",
+            "plant.mount.axes[0].stiffness",
+            "unknown field",
+        ),
+        ("[plant]\ntransport_delay = 0.05\n", "plant.transport_delay", "unknown field"),
+        ("[plant.servo]\nstifness = 1e6\n", "plant.servo.stifness", "unknown field"),
+        (
+            "[controller.mpmca.weights]\noutputs = [1.0, 1.0, 0.5, 10.0, 10.0, 10.0]\n",
+            "controller.mpmca.weights.outputs",
+            "unknown field",
+        ),
+        // Wrong types.
+        ("[plant]\ncycle_steps = 12.5\n", "plant.cycle_steps", "invalid type"),
+        ("[plant.imu]\nseed = \"one\"\n", "plant.imu.seed", "invalid type"),
+        (
+            "[controller.mpmca]\nhorizon_steps = \"409\"\n",
+            "controller.mpmca.horizon_steps",
+            "invalid type",
+        ),
+        (
+            "[controller.mpmca]\noscillation_model = 1\n",
+            "controller.mpmca.oscillation_model",
+            "",
+        ),
+        (
+            "[controller.mpmca.limits]\nvelocity_max = [1.0, 2.0]\n",
+            "controller.mpmca.limits.velocity_max",
+            "",
+        ),
+    ];
+    for (text, key, what) in cases {
+        let (file, path, message) = key_error(from_overlay_str(text, USER));
+        assert_eq!((file.as_str(), path.as_str()), (USER, key), "{text}");
+        assert!(message.contains(what), "{text}: {message}");
     }
+}
+
+#[test]
+fn a_bad_plant_value_fails_at_load_naming_file_and_key() {
+    // Each of these was found only when the session built its plant before issue 20.
+    let cases = [
+        (
+            "[plant.mount]\naxes = [{ frequency_rad_s = 24.2, damping_ratio = 1.5 },\n\
+             { frequency_rad_s = 21.1, damping_ratio = 0.06 }, { frequency_rad_s = 27.0, damping_ratio = 0.1 },\n\
+             { frequency_rad_s = 60.0, damping_ratio = 0.2 }, { frequency_rad_s = 60.0, damping_ratio = 0.2 },\n\
+             { frequency_rad_s = 60.0, damping_ratio = 0.2 }]\n",
+            "plant.mount.axes[0].damping_ratio",
+            "[0, 1)",
+        ),
+        ("[plant.servo]\nfeedforward = 2.0\n", "plant.servo.feedforward", "[0, 1]"),
+        (
+            "[plant.safety]\nbraking_fraction = 0.0\n",
+            "plant.safety.braking_fraction",
+            "(0, 1]",
+        ),
+        // 0.0485 s is not a whole number of 1 ms physics steps.
+        (
+            "[plant]\ntransport_delay_s = 0.0485\n",
+            "plant.transport_delay_s",
+            "whole number",
+        ),
+        (
+            "[plant.collision]\nexcluded_links = [\"cabin_axis\", \"link_9\"]\n",
+            "plant.collision.excluded_links",
+            "link_9",
+        ),
+        // 100 m is far outside the rail's range (fixtures/cms.urdf).
+        (
+            "[plant]\ninitial_position = [100.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n",
+            "plant.initial_position[0]",
+            "outside",
+        ),
+    ];
+    for (text, key, what) in cases {
+        let (file, path, message) = key_error(from_overlay_str(text, USER));
+        assert_eq!((file.as_str(), path.as_str()), (USER, key), "{text}");
+        assert!(message.contains(what), "{text}: {message}");
+    }
+}
+
+#[test]
+fn the_saved_scenario_is_the_typed_spec_and_loads_back_to_it() {
+    // Non-default values in every typed section, and in the plain ones.
+    let mut start = models::cms::NEUTRAL_POSE;
+    start[0] += 0.5;
+    let s = from_overlay_str(
+        &format!(
+            "duration = 4.0\n[controller.mpmca]\nterminal_constraint = \"rest\"\n\
+             [controller.mpmca.fallback]\nbraking_ramp = 0.05\n[controller.solver]\nkind = \"admm\"\n\
+             [plant]\ntransport_delay_s = 0.036\ninitial_position = {start:?}\n\
+             [plant.imu]\nseed = 11\n[clock]\nmode = \"realtime\"\n"
+        ),
+        USER,
+    )
+    .unwrap();
+    assert_eq!(s.plant.initial_position, Some(start));
+    let text = s.merged_toml();
+    let saved: toml::Table = text.parse().unwrap();
+    // Complete: every field of the typed sections is written, not only the ones set.
+    let plant = saved["plant"].as_table().unwrap();
+    for key in [
+        "step_s",
+        "cycle_steps",
+        "servo",
+        "mount",
+        "imu",
+        "safety",
+        "collision",
+    ] {
+        assert!(plant.contains_key(key), "[plant] lacks {key}: {text}");
+    }
+    assert_eq!(plant["imu"]["seed"].as_integer(), Some(11));
+    let mpmca = saved["controller"]["mpmca"].as_table().unwrap();
+    for key in [
+        "cycle_time",
+        "grid",
+        "weights",
+        "neutral",
+        "limits",
+        "braking",
+        "fallback",
+    ] {
+        assert!(
+            mpmca.contains_key(key),
+            "[controller.mpmca] lacks {key}: {text}"
+        );
+    }
+    let again = from_overlay_str(&text, "scenario.toml").unwrap();
+    assert_eq!(again.controller, s.controller);
+    assert_eq!(again.plant, s.plant);
+    assert_eq!(again.prediction, s.prediction);
+    assert_eq!(again.clock, s.clock);
+    assert_eq!(again.duration, 4.0);
+    // And the text is a fixed point.
+    assert_eq!(again.merged_toml(), text);
 }
 
 #[test]
