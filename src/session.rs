@@ -23,10 +23,12 @@ use crate::foxglove::LiveTap;
 use crate::nodes::plant_server::ReportRetention;
 use crate::nodes::{CueingClient, CueingController, FeltMotion, PlantServer, VehicleSource};
 use crate::run_folder::CycleRecord;
-use crate::scenario::{ClockMode, ControllerKind, Scenario};
+use crate::scenario::{cycles_in, ClockMode, ControllerKind, Scenario, SessionTiming};
+pub use crate::scenario::{measurement_lag_cycles, STEP_BUDGET_FRACTION};
 use crate::vehicle::Vehicle;
 
-/// The controller, plant and vehicle configurations of a scenario, validated.
+/// The controller, plant and vehicle configurations of a scenario, validated, and the timing
+/// derived from them.
 pub struct SessionParts {
     /// The kinematic model (fixture).
     pub cms: Cms,
@@ -34,6 +36,9 @@ pub struct SessionParts {
     pub plant: PlantConfig,
     /// MPMCA configuration (`[controller.mpmca]`).
     pub mpc: MpcConfig,
+    /// N, the cycle, the session's cycles, the measurement lag, the step budget and the clock
+    /// mode ([`Scenario::timing`]), which every node of the session reads.
+    pub timing: SessionTiming,
 }
 
 impl SessionParts {
@@ -44,49 +49,28 @@ impl SessionParts {
             cms: Cms::default_fixture(),
             plant: scenario.plant.clone(),
             mpc: scenario.controller.mpmca.clone(),
+            timing: scenario.timing(),
         })
     }
 }
 
-/// Share of the cycle the MPMCA's whole step may take in real time; the rest is left for I/O
-/// and recording.
-pub const STEP_BUDGET_FRACTION: f64 = 0.8;
-
 impl SessionParts {
-    /// The control cycle, s (`controller.mpmca.cycle_time`, equal to the plant's and the
-    /// prediction's by the loader's check).
+    /// The control cycle, s (the scenario's [`SessionTiming::cycle_s`]).
     pub fn cycle_s(&self) -> f64 {
-        self.mpc.cycle_time
+        self.timing.cycle_s
     }
 
-    /// Cycles between a command and the state message that carries its measured effect (see
-    /// [`measurement_lag_cycles`] and [`align_measurements`]).
+    /// Cycles between a command and the state message that carries its measured effect
+    /// ([`SessionTiming::measurement_lag_cycles`], see [`align_measurements`]).
     pub fn measurement_lag_cycles(&self) -> usize {
-        measurement_lag_cycles(self.plant.transport_delay_s, self.cycle_s())
+        self.timing.measurement_lag_cycles
     }
 
-    /// The MPMCA step's wall-time budget: [`STEP_BUDGET_FRACTION`] of the cycle in real time,
-    /// none in lockstep (so runs are reproducible).
-    pub fn step_budget(&self, clock: ClockMode) -> Option<Duration> {
-        (clock == ClockMode::Realtime)
-            .then(|| Duration::from_secs_f64(self.cycle_s() * STEP_BUDGET_FRACTION))
+    /// The MPMCA step's wall-time budget ([`SessionTiming::step_budget`]: 0.8 of the cycle in
+    /// real time, none in lockstep).
+    pub fn step_budget(&self) -> Option<Duration> {
+        self.timing.step_budget
     }
-}
-
-/// Cycles between the row of a command and the row whose state message carries the IMU sample
-/// of its motion, for a transport delay of `delay_s` and a cycle of `cycle_s` (s):
-/// `round(delay/cycle)`, the one owner of this lag.
-///
-/// Why no extra protocol cycle: the command of cycle k is the set-point x_{k+1} that ends the
-/// segment over which the controller's y^e_k holds (its initial state x_k is the previous
-/// set-point, `controller/src/rti.rs`); the plant accepts it at plant time kT and reaches it at
-/// kT + D (`plant/src/delay_line.rs`), so the segment runs over the plant's cycle k + D/T − 1
-/// and the sample that ends it goes out with the state of cycle k + D/T
-/// (`nodes/plant_server.rs` sends each cycle's report with the next state). The wait for the
-/// next state is the cycle by which the set-point leads the segment. With a stiff mount f^m
-/// then equals f^e without delay (`tests/measured_alignment.rs`).
-pub fn measurement_lag_cycles(delay_s: f64, cycle_s: f64) -> usize {
-    (delay_s / cycle_s).round() as usize
 }
 
 /// How much later than the end of its segment the sample aligned by [`measurement_lag_cycles`]
@@ -172,7 +156,7 @@ pub fn build_controller_with_solver(
     sink: crate::nodes::cueing_client::RecordSink,
     solver: Option<Box<dyn QpSolver + Send>>,
 ) -> anyhow::Result<CueingClient> {
-    let dt = parts.mpc.cycle_time;
+    let dt = parts.timing.cycle_s;
     let cwa = || {
         Cwa::new(parts.cms.clone(), &scenario.controller.cwa, dt)
             .map_err(|e| anyhow::anyhow!("{}: [controller.cwa] {e}", scenario.name))
@@ -183,7 +167,7 @@ pub fn build_controller_with_solver(
             let solver = solver.unwrap_or_else(|| scenario.controller.solver.build(stages));
             let mpmca = Mpmca::new(parts.mpc.clone(), parts.cms.clone(), solver, start)
                 .map_err(|e| anyhow::anyhow!("{}: [controller.mpmca] {e}", scenario.name))?;
-            let budget = parts.step_budget(scenario.clock.mode);
+            let budget = parts.step_budget();
             (
                 CueingController::Mpmca {
                     mpmca: Box::new(mpmca),
@@ -194,13 +178,7 @@ pub fn build_controller_with_solver(
         }
         ControllerKind::Cwa => (CueingController::Cwa(Box::new(cwa()?)), None),
     };
-    let mut client = CueingClient::new(
-        controller,
-        shadow,
-        dt,
-        scenario.prediction.horizon_steps,
-        sink,
-    );
+    let mut client = CueingClient::new(controller, shadow, dt, parts.timing.horizon_steps, sink);
     // Real time: the first plan exists before the plant's first deadline (issue 21).
     client
         .warm_up(start)
@@ -224,9 +202,8 @@ pub fn run_session_live(
     live: Option<LiveTap>,
 ) -> anyhow::Result<SessionResult> {
     let parts = SessionParts::from_scenario(scenario)?;
-    let dt = parts.mpc.cycle_time;
-    let cycles = session_cycles(scenario, dt);
-    let realtime = scenario.clock.mode == ClockMode::Realtime;
+    let timing = parts.timing;
+    let (dt, cycles) = (timing.cycle_s, timing.cycles);
 
     let mut server = build_plant_server(scenario, &parts, ReportRetention::All)?;
     if let Some(tap) = live.clone() {
@@ -264,9 +241,8 @@ pub fn run_session_live(
     // first state to it.
     let loopback = SocketAddr::from(([127, 0, 0, 1], 0));
     let mpmca_node = MpmcaNode::bind(with_vehicle_liveness(
-        mpmca_node_settings(loopback, None, loopback, realtime),
+        mpmca_node_settings(loopback, None, loopback, timing.clock),
         scenario,
-        dt,
     ))
     .context("binding the MPMCA node")?;
     let sensor = mpmca_node.motion_addr()?;
@@ -275,14 +251,15 @@ pub fn run_session_live(
         Some(sensor),
         dt,
         cycles,
-        realtime,
+        timing.clock,
     ))
     .context("binding the plant node")?;
     let reference_addr = mpmca_node
         .reference_addr()?
         .context("the MPMCA node has no reference socket")?;
-    let vehicle_node = VehicleNode::bind(vehicle_node_settings(reference_addr, cycles, realtime))
-        .context("binding the vehicle node")?;
+    let vehicle_node =
+        VehicleNode::bind(vehicle_node_settings(reference_addr, cycles, timing.clock))
+            .context("binding the vehicle node")?;
 
     let t0 = Instant::now();
     let (plant_out, vehicle_out, mpmca_out) = std::thread::scope(|s| {
@@ -344,9 +321,10 @@ pub fn run_session_live(
     })
 }
 
-/// Cycles of a session of `scenario`.
+/// Cycles of `dt` s in a session of `scenario` (`scenario.timing().cycles` at the control
+/// cycle; the identification experiments also count at their own sample time).
 pub fn session_cycles(scenario: &Scenario, dt: f64) -> u64 {
-    (scenario.duration / dt).round() as u64
+    cycles_in(scenario.duration, dt)
 }
 
 /// The emulated plant of a scenario behind the motion channel.
@@ -384,8 +362,9 @@ pub fn build_vehicle_source(
 /// In lockstep, the longest a node waits for its peer's next message before it gives up.
 pub const LOCKSTEP_PATIENCE: Duration = Duration::from_secs(60);
 
-/// Plant node settings: cycles of `dt` s, lockstep ([`LOCKSTEP_PATIENCE`] guard against a
-/// dead peer) or real time (reply deadline = one cycle, on the robot's clock). `local` is the
+/// Plant node settings: cycles of `dt` s, paced by `clock` ([`SessionTiming::clock`]):
+/// lockstep ([`LOCKSTEP_PATIENCE`] guard against a dead peer) or real time (reply deadline =
+/// one cycle, on the robot's clock). `local` is the
 /// motion socket's address. `sensor` `Some`: robot-initiated, the first state goes to the
 /// sensor there (what a KRC does, and what `run` and `regress` use); `None`: the legacy hello
 /// mode, listening at `local`.
@@ -394,7 +373,7 @@ pub fn plant_node_settings(
     sensor: Option<SocketAddr>,
     dt: f64,
     cycles: u64,
-    realtime: bool,
+    clock: ClockMode,
 ) -> PlantNodeSettings {
     let cycle = Duration::from_secs_f64(dt);
     PlantNodeSettings {
@@ -405,7 +384,7 @@ pub fn plant_node_settings(
             reply_deadline: cycle,
             ..ServerSettings::default()
         },
-        pacing: if realtime {
+        pacing: if clock == ClockMode::Realtime {
             Pacing::RealTime
         } else {
             // Lockstep: the plant waits for every reply; the timeout only guards against a dead
@@ -419,11 +398,12 @@ pub fn plant_node_settings(
     }
 }
 
-fn reference_mode(realtime: bool) -> ReferenceMode {
-    if realtime {
-        ReferenceMode::Push
-    } else {
-        ReferenceMode::Pull
+/// The reference channel's mode for `clock`: the vehicle pushes in real time, the MPMCA pulls
+/// in lockstep.
+fn reference_mode(clock: ClockMode) -> ReferenceMode {
+    match clock {
+        ClockMode::Realtime => ReferenceMode::Push,
+        ClockMode::Lockstep => ReferenceMode::Pull,
     }
 }
 
@@ -441,12 +421,12 @@ pub fn motion_bind_address(peer: SocketAddr) -> SocketAddr {
 /// MPMCA node settings: the motion socket at `bind`; `plant` `None`: robot-initiated (wait
 /// at `bind` for the robot's first `<Rob>`, as facing the real machine); `Some`: the legacy
 /// hello mode towards the plant there. References are received at `reference_listen` (pull
-/// in lockstep, push in real time).
+/// in lockstep, push in real time: `clock`, [`SessionTiming::clock`]).
 pub fn mpmca_node_settings(
     bind: SocketAddr,
     plant: Option<SocketAddr>,
     reference_listen: SocketAddr,
-    realtime: bool,
+    clock: ClockMode,
 ) -> MpmcaNodeSettings {
     let defaults = ClientSettings::default();
     MpmcaNodeSettings {
@@ -457,16 +437,15 @@ pub fn mpmca_node_settings(
             // default (1 s) counts from the last state received, so one controller cycle
             // slower than 1 s (a non-converging MPMCA solve in a debug build) ended the
             // controller node and the plant stopped on missing commands.
-            idle_timeout: if realtime {
-                defaults.idle_timeout
-            } else {
-                LOCKSTEP_PATIENCE
+            idle_timeout: match clock {
+                ClockMode::Realtime => defaults.idle_timeout,
+                ClockMode::Lockstep => LOCKSTEP_PATIENCE,
             },
             ..defaults
         },
         reference: Some(ReferenceLink {
             listen: reference_listen,
-            mode: reference_mode(realtime),
+            mode: reference_mode(clock),
             ..ReferenceLink::default()
         }),
         ..MpmcaNodeSettings::default()
@@ -474,29 +453,29 @@ pub fn mpmca_node_settings(
 }
 
 /// `settings` with the vehicle liveness of `scenario`'s `[clock]` (silence in real time, wait
-/// in lockstep, washout; `dt` the control cycle, s).
+/// in lockstep, washout in cycles, [`SessionTiming::washout_cycles`]).
 pub fn with_vehicle_liveness(
     mut settings: MpmcaNodeSettings,
     scenario: &Scenario,
-    dt: f64,
 ) -> MpmcaNodeSettings {
     if let Some(link) = settings.reference.as_mut() {
         let c = &scenario.clock;
         link.vehicle_silence = Duration::from_secs_f64(c.vehicle_silence);
         link.wait_timeout = Duration::from_secs_f64(c.vehicle_wait);
-        link.washout_cycles = (c.washout / dt).round() as u64;
+        link.washout_cycles = scenario.timing().washout_cycles;
     }
     settings
 }
 
-/// Vehicle node settings: sends to the MPMCA's reference socket `mpmca`.
+/// Vehicle node settings: sends to the MPMCA's reference socket `mpmca`, pushing in real time
+/// and answering pulls in lockstep (`clock`, [`SessionTiming::clock`]).
 pub fn vehicle_node_settings(
     mpmca: SocketAddr,
     cycles: u64,
-    realtime: bool,
+    clock: ClockMode,
 ) -> VehicleNodeSettings {
     VehicleNodeSettings {
-        mode: reference_mode(realtime),
+        mode: reference_mode(clock),
         max_steps: cycles + 1,
         pull_patience: LOCKSTEP_PATIENCE,
         ..VehicleNodeSettings::to(mpmca)

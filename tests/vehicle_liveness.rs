@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use cuebench::nodes::plant_server::ReportRetention;
 use cuebench::run_folder::CycleRecord;
-use cuebench::scenario::from_overlay_str;
+use cuebench::scenario::{from_overlay_str, ClockMode};
 use cuebench::session::{
     build_controller, build_plant_server, build_vehicle_source, mpmca_node_settings,
     plant_node_settings, session_cycles, with_vehicle_liveness, SessionParts,
@@ -41,13 +41,13 @@ fn a_dead_vehicle_ends_a_lockstep_session_with_a_washed_out_controlled_stop() {
     let loopback = SocketAddr::from(([127, 0, 0, 1], 0));
     // Robot-initiated, as every session: the MPMCA listens, the plant sends to it.
     let mpmca_node = MpmcaNode::bind(with_vehicle_liveness(
-        mpmca_node_settings(loopback, None, loopback, false),
+        mpmca_node_settings(loopback, None, loopback, ClockMode::Lockstep),
         &scenario,
-        dt,
     ))
     .unwrap();
     let sensor = mpmca_node.motion_addr().unwrap();
-    let mut plant_settings = plant_node_settings(loopback, Some(sensor), dt, cycles, false);
+    let mut plant_settings =
+        plant_node_settings(loopback, Some(sensor), dt, cycles, ClockMode::Lockstep);
     // The lockstep plant's dead-peer guard (the session default is 60 s).
     plant_settings.pacing = Pacing::Lockstep {
         reply_timeout: Duration::from_secs(1),

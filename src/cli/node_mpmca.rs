@@ -46,7 +46,8 @@ pub struct Args {
     /// Scenario (name or TOML file) whose `[controller]` section configures the controller.
     #[arg(long, default_value = "default")]
     pub scenario: String,
-    /// Real-time references (pushed by the vehicle) and a solve-time budget.
+    /// Real time (overrides the scenario's `[clock] mode`): references pushed by the vehicle
+    /// and a solve-time budget, both from the scenario's one clock mode.
     #[arg(long)]
     pub realtime: bool,
     /// Stream every cycle to this CSV file (the run folder's `recording.csv` columns).
@@ -61,9 +62,11 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let mut scenario = resolve(&args.scenario)?;
     if args.realtime {
-        scenario.clock.mode = cuebench::scenario::ClockMode::Realtime;
+        scenario = scenario.in_realtime()?;
     }
     let parts = SessionParts::from_scenario(&scenario)?;
+    // Budget (in `build_controller`) and pacing (here) from the same derived clock mode.
+    let clock = parts.timing.clock;
     let mut writer = match &args.record {
         Some(path) => Some(
             RecordingWriter::new(LineWriter::new(
@@ -115,24 +118,20 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut client = build_controller(&scenario, &parts, neutral_position(&parts.mpc), sink)?;
     let settings = match (args.rsi_listen, args.cms) {
         (Some(listen), _) => {
-            let mut s = mpmca_node_settings(listen, None, args.reference, args.realtime);
+            let mut s = mpmca_node_settings(listen, None, args.reference, clock);
             s.connect_timeout = Some(Duration::from_secs_f64(args.robot_timeout_s));
             s
         }
         (None, Some(cms)) => {
             // Nothing listening at --cms must not mean waiting forever without a word.
-            let mut s = mpmca_node_settings(
-                motion_bind_address(cms),
-                Some(cms),
-                args.reference,
-                args.realtime,
-            );
+            let mut s =
+                mpmca_node_settings(motion_bind_address(cms), Some(cms), args.reference, clock);
             s.connect_timeout = Some(CMS_CONNECT_TIMEOUT);
             s
         }
         (None, None) => anyhow::bail!("give --rsi-listen ADDR (or the legacy --cms ADDR)"),
     };
-    let settings = with_vehicle_liveness(settings, &scenario, parts.mpc.cycle_time);
+    let settings = with_vehicle_liveness(settings, &scenario);
     let node = MpmcaNode::bind(settings)
         .with_context(|| format!("binding the MPMCA's motion socket {}", settings.bind))?;
     match args.rsi_listen {
@@ -179,6 +178,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         report.invalid_corrections,
         report.end
     );
+    if let Some(e) = client.error() {
+        anyhow::bail!("MPMCA node: the controller failed: {e}");
+    }
     if let hil::runtime::MpmcaEnd::VehicleDead(_) = report.end {
         anyhow::bail!("MPMCA node: {}", report.end);
     }

@@ -14,7 +14,7 @@ use cuebench::nodes::plant_server::ReportRetention;
 use cuebench::scenario::limits::check_cycles;
 use cuebench::scenario::resolve;
 use cuebench::session::{
-    build_plant_server, motion_bind_address, plant_node_settings, session_cycles, SessionParts,
+    build_plant_server, motion_bind_address, plant_node_settings, SessionParts,
 };
 use hil::clock::JitterSummary;
 use hil::runtime::PlantNode;
@@ -37,7 +37,8 @@ pub struct Args {
     /// Scenario (name or TOML file) whose `[plant]` section configures the emulator.
     #[arg(long, default_value = "default")]
     pub scenario: String,
-    /// Pace cycles on the wall clock (the robot's 12 ms clock) instead of lockstep.
+    /// Pace cycles on the wall clock (the robot's 12 ms clock) instead of lockstep (overrides
+    /// the scenario's `[clock] mode`).
     #[arg(long)]
     pub realtime: bool,
     /// Cycles to run, at most 86400 s of cycles (default: the scenario's duration).
@@ -85,13 +86,16 @@ fn summary_ms(s: &JitterSummary) -> String {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let scenario = resolve(&args.scenario)?;
+    let mut scenario = resolve(&args.scenario)?;
+    if args.realtime {
+        scenario = scenario.in_realtime()?;
+    }
     let parts = SessionParts::from_scenario(&scenario)?;
-    let dt = parts.mpc.cycle_time;
+    let dt = parts.timing.cycle_s;
     if let Some(c) = args.cycles {
         check_cycles(c, dt).map_err(|m| anyhow::anyhow!("--cycles {m}"))?;
     }
-    let cycles = args.cycles.unwrap_or_else(|| session_cycles(&scenario, dt));
+    let cycles = args.cycles.unwrap_or(parts.timing.cycles);
     let mut server = build_plant_server(&scenario, &parts, ReportRetention::Newest)?;
     let live = match args.live {
         Some(addr) => {
@@ -120,7 +124,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         (None, Some(listen)) => (listen, None),
         (None, None) => anyhow::bail!("give --sensor HOST:PORT (or the legacy --listen ADDR)"),
     };
-    let mut settings = plant_node_settings(local, sensor, dt, cycles, args.realtime);
+    let mut settings = plant_node_settings(local, sensor, dt, cycles, parts.timing.clock);
     settings.record = args.record.clone();
     settings.server.late_limit = args.late_limit;
     let node = PlantNode::bind(settings).with_context(|| format!("binding {local}"))?;
@@ -157,7 +161,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         s.clearance_min_m,
         s.stop.as_ref().map_or("none".into(), |e| e.to_string())
     );
-    if args.realtime {
+    if parts.timing.realtime() {
         println!(
             "plant: cycle-start lateness {}; period {}; period while stopping {}; overruns {}",
             summary_ms(&report.jitter),

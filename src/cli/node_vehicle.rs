@@ -5,7 +5,7 @@ use std::net::SocketAddr;
 
 use anyhow::Context;
 use cuebench::scenario::resolve;
-use cuebench::session::{build_vehicle_source, session_cycles, vehicle_node_settings};
+use cuebench::session::{build_vehicle_source, vehicle_node_settings};
 use hil::runtime::VehicleNode;
 
 /// Options of `cuebench vehicle`.
@@ -17,21 +17,25 @@ pub struct Args {
     /// Scenario (name or TOML file) whose `[vehicle]` and `[prediction]` sections apply.
     #[arg(long, default_value = "default")]
     pub scenario: String,
-    /// Push references on the wall clock instead of answering the MPMCA's pulls (lockstep).
+    /// Push references on the wall clock instead of answering the MPMCA's pulls (lockstep;
+    /// overrides the scenario's `[clock] mode`).
     #[arg(long)]
     pub realtime: bool,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let scenario = resolve(&args.scenario)?;
-    let dt = scenario.prediction.dt;
-    let cycles = session_cycles(&scenario, dt);
-    let mut source = build_vehicle_source(&scenario, dt, cycles)?;
-    let node = VehicleNode::bind(vehicle_node_settings(args.mpmca, cycles, args.realtime))
+    let mut scenario = resolve(&args.scenario)?;
+    if args.realtime {
+        scenario = scenario.in_realtime()?;
+    }
+    let timing = scenario.timing();
+    let cycles = timing.cycles;
+    let mut source = build_vehicle_source(&scenario, timing.cycle_s, cycles)?;
+    let node = VehicleNode::bind(vehicle_node_settings(args.mpmca, cycles, timing.clock))
         .context("binding the vehicle node")?;
     eprintln!(
         "vehicle: {} references to the MPMCA at {} from {} ({} s)",
-        if args.realtime {
+        if timing.realtime() {
             "pushing"
         } else {
             "answering pulls for"
@@ -52,7 +56,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         s.foreign,
         match report.mpmca_left_at {
             Some(t) => format!("the MPMCA left the session at vehicle time {t:.3} s"),
-            None if args.realtime => "its last step".to_string(),
+            None if timing.realtime() => "its last step".to_string(),
             None => "no pull came within the patience".to_string(),
         }
     );

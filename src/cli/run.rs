@@ -70,7 +70,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         &utc_timestamp(std::time::SystemTime::now()),
     )?;
     folder.write_scenario(&scenario.merged_toml())?;
-    let cycles = (scenario.duration / scenario.prediction.dt).round() as u64;
+    let cycles = scenario.timing().cycles;
     let bar = CycleProgress::new(
         &scenario.name,
         cycles,
@@ -260,7 +260,7 @@ pub fn write_outputs(
     std::fs::write(folder.file("summary.json"), &text)
         .with_context(|| format!("writing {}", folder.file("summary.json").display()))?;
     let budget = cuebench::session::SessionParts::from_scenario(scenario)?
-        .step_budget(scenario.clock.mode)
+        .step_budget()
         .map(|b| b.as_secs_f64());
     write_run_plots(folder.path(), &result.records, budget)?;
     Ok((summary, text))

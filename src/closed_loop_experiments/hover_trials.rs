@@ -31,7 +31,7 @@ pub fn hover_trial_csv(seed: u64, duration: f64) -> anyhow::Result<String> {
     s.vehicle.seed = seed;
     s.prediction.method = PredictionMethod::Edp;
     let mut v = Vehicle::from_scenario(&s)?;
-    let cycles = (s.duration / s.prediction.dt).round() as usize;
+    let cycles = s.timing().cycles as usize;
     for _ in 0..cycles {
         v.next_cycle();
     }

@@ -13,7 +13,7 @@ use super::lateral_oscillation::{
 };
 use crate::plot::{lines, Series};
 use crate::run_folder::{CycleRecord, RunFolder};
-use crate::session::{run_session, session_cycles};
+use crate::session::run_session;
 
 /// What to run.
 #[derive(Debug, Clone, PartialEq)]
@@ -151,7 +151,7 @@ pub fn run_oscillation_experiment(
             eprintln!("oscillation: {name} ({} s)", scenario.duration);
             let result = run_session(&scenario, None).with_context(|| format!("session {name}"))?;
             let r = rms_error(&result.records, c);
-            let planned = session_cycles(&scenario, scenario.prediction.dt);
+            let planned = scenario.timing().cycles;
             let needed = planned.saturating_sub(result.measurement_lag_cycles as u64 + 2);
             if (r.1 as u64) < needed {
                 bail!(

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::metrics::{paper_time_step_metrics, wy_diagonal};
 use crate::run_folder::{RunInfo, Summary};
 use crate::scenario::Scenario;
-use crate::session::{run_session, session_cycles, Progress, SessionResult};
+use crate::session::{run_session, Progress, SessionResult};
 
 /// What one session measured (the inputs of the Experiment II and III reports).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -74,7 +74,7 @@ pub fn figures_of(
         hover_score_start,
     };
     let sum = Summary::from_records(&r.records, &info);
-    let expected = session_cycles(scenario, scenario.prediction.dt);
+    let expected = scenario.timing().cycles;
     let e = &sum.normalized_error;
     let per_cycle: Vec<[f64; 6]> = r.records.iter().map(|c| c.expected).collect();
     let steps_per_cycle = (scenario.prediction.dt / scenario.vehicle.dt).round() as usize;

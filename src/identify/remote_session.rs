@@ -198,10 +198,13 @@ pub fn identify_remote(
     let loopback = SocketAddr::from(([127, 0, 0, 1], 0));
     // References are always pulled by plant time from the vehicle here, in either clock.
     let mut node_settings = match remote.handshake {
-        Handshake::RsiListen => mpmca_node_settings(peer, None, loopback, false),
-        Handshake::Hello => {
-            mpmca_node_settings(motion_bind_address(peer), Some(peer), loopback, false)
-        }
+        Handshake::RsiListen => mpmca_node_settings(peer, None, loopback, ClockMode::Lockstep),
+        Handshake::Hello => mpmca_node_settings(
+            motion_bind_address(peer),
+            Some(peer),
+            loopback,
+            ClockMode::Lockstep,
+        ),
     };
     if realtime {
         node_settings.client.idle_timeout = ClientSettings::default().idle_timeout;
@@ -215,8 +218,12 @@ pub fn identify_remote(
         .context("the MPMCA node's reference socket")?
         .context("the MPMCA node has no reference socket")?;
     let mut source = build_vehicle_source(scenario, dt, cycles)?;
-    let vehicle = VehicleNode::bind(vehicle_node_settings(reference_addr, cycles, false))
-        .context("binding the vehicle node")?;
+    let vehicle = VehicleNode::bind(vehicle_node_settings(
+        reference_addr,
+        cycles,
+        ClockMode::Lockstep,
+    ))
+    .context("binding the vehicle node")?;
     // Not joined: after the MPMCA node leaves, the vehicle ends by itself (2 s after its last
     // pull, or after its patience when no state ever came); its references are checked
     // through the MPMCA node's pull timeouts below.

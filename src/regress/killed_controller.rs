@@ -29,7 +29,7 @@ use super::regress_scenario::Expectation;
 use super::scenario_run::{expectation_checks, ExpectationInput, ScenarioRun};
 use crate::nodes::plant_server::ReportRetention;
 use crate::nodes::PlantServer;
-use crate::scenario::Scenario;
+use crate::scenario::{ClockMode, Scenario};
 use crate::session::{
     build_plant_server, build_vehicle_source, plant_node_settings, session_cycles,
     vehicle_node_settings, SessionParts,
@@ -141,7 +141,7 @@ pub fn run_killed_controller(
         Some(sensor_addr),
         dt,
         cycles + STOP_GUARD_CYCLES,
-        false,
+        ClockMode::Lockstep,
     );
     settings.pacing = Pacing::Lockstep {
         reply_timeout: KILL_REPLY_TIMEOUT,
@@ -151,7 +151,7 @@ pub fn run_killed_controller(
     let plant_node = PlantNode::bind(settings).context("binding the plant node")?;
     let reference_addr = free_loopback_port().context("finding a free port")?;
     let mut source = build_vehicle_source(scenario, dt, cycles)?;
-    let mut vehicle_settings = vehicle_node_settings(reference_addr, cycles, false);
+    let mut vehicle_settings = vehicle_node_settings(reference_addr, cycles, ClockMode::Lockstep);
     // After the kill nobody pulls: end soon.
     vehicle_settings.pull_patience = Duration::from_secs(5);
     vehicle_settings.idle_timeout = Duration::from_secs(5);

@@ -106,7 +106,7 @@ pub fn scenario_of(entry: &RegressScenario) -> anyhow::Result<Scenario> {
 
 /// Cycles a scenario runs without a stop (for progress bars).
 pub fn nominal_cycles(entry: &RegressScenario) -> u64 {
-    scenario_of(entry).map_or(0, |s| (s.duration / s.prediction.dt).round() as u64)
+    scenario_of(entry).map_or(0, |s| s.timing().cycles)
 }
 
 /// Runs one scenario (no golden involved). Panics are caught and reported as errors.

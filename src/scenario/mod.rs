@@ -10,6 +10,7 @@ mod scenario;
 mod scenario_error;
 mod scenario_registry;
 mod scenario_sections;
+mod session_timing;
 
 pub use deep_merge::deep_merge;
 pub use scenario::{Scenario, DEFAULT_SCENARIO_FILE, DEFAULT_SCENARIO_TOML};
@@ -21,6 +22,7 @@ pub use scenario_sections::{
     ClockMode, ClockSettings, ControllerKind, ControllerSettings, PredictionMethod,
     PredictionSettings,
 };
+pub use session_timing::{cycles_in, measurement_lag_cycles, SessionTiming, STEP_BUDGET_FRACTION};
 
 #[cfg(test)]
 mod tests;

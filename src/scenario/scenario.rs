@@ -172,6 +172,18 @@ impl Scenario {
         Scenario::from_layers(layers)
     }
 
+    /// This scenario in real time: the command line's `--realtime` as a layer that sets
+    /// `[clock] mode = "realtime"` (named `--realtime` in errors and recorded in the saved
+    /// scenario), so the pacing, the reference mode and the step budget all follow from the one
+    /// key ([`Scenario::timing`]).
+    pub fn in_realtime(&self) -> Result<Scenario, ScenarioError> {
+        let mut clock = toml::Table::new();
+        clock.insert("mode".into(), toml::Value::String("realtime".into()));
+        let mut layer = toml::Table::new();
+        layer.insert("clock".into(), toml::Value::Table(clock));
+        self.with_layer("(command line: --realtime)", layer)
+    }
+
     /// The file of the topmost layer that sets the key at dotted `path` (`remnant_rms[1]` is
     /// set by the layer that sets `remnant_rms`); the embedded default otherwise.
     pub(super) fn file_of_key(&self, path: &str) -> &str {
