@@ -111,6 +111,12 @@ pub struct SessionResult {
     /// The reference ŷ at every vehicle step (`vehicle.dt`, from t = 0; empty for an
     /// excitation source), for eq. (27)/(28) at the paper's ts.
     pub vehicle_references: Vec<[f64; 6]>,
+    /// The controller's first error, in words with its cycle (e.g. `MPMCA at cycle 5:
+    /// reference prediction has 408 samples, ...`): from that cycle on it answered nothing,
+    /// so the records end there and the plant stopped on the missing commands. `None`: no
+    /// error. [`run_session`] turns it into its error; [`run_session_live`] returns it for
+    /// the caller's report (`cuebench run` writes it into `summary.json` and fails).
+    pub controller_error: Option<String>,
 }
 
 /// Progress callback: called with the number of cycles done.
@@ -186,20 +192,38 @@ pub fn build_controller_with_solver(
     Ok(client)
 }
 
-/// Runs `scenario` closed loop: three nodes on 127.0.0.1 in threads of this process.
+/// Runs `scenario` closed loop: three nodes on 127.0.0.1 in threads of this process. A
+/// controller error is an error here (with its cycle and cause).
 pub fn run_session(
     scenario: &Scenario,
     progress: Option<Progress>,
 ) -> anyhow::Result<SessionResult> {
-    run_session_live(scenario, progress, None)
+    let result = run_session_live(scenario, progress, None)?;
+    if let Some(e) = &result.controller_error {
+        anyhow::bail!("the controller failed: {e}");
+    }
+    Ok(result)
 }
 
 /// [`run_session`], handing every record and plant report to `live` as well (the Foxglove
-/// live view; the tap never blocks, so the session runs as without it).
+/// live view; the tap never blocks, so the session runs as without it). A controller error
+/// is returned in [`SessionResult::controller_error`] with what was recorded up to it.
 pub fn run_session_live(
     scenario: &Scenario,
     progress: Option<Progress>,
     live: Option<LiveTap>,
+) -> anyhow::Result<SessionResult> {
+    run_session_with_fault(scenario, progress, live, None)
+}
+
+/// [`run_session_live`] with, for `Some(k)`, the MPMCA handed a prediction one sample short
+/// from answered cycle k on ([`CueingClient::with_reference_length_fault`]): the test hook
+/// of the error path (`cuebench run --fault-controller-from-cycle`).
+pub fn run_session_with_fault(
+    scenario: &Scenario,
+    progress: Option<Progress>,
+    live: Option<LiveTap>,
+    controller_fault_from: Option<u64>,
 ) -> anyhow::Result<SessionResult> {
     let parts = SessionParts::from_scenario(scenario)?;
     let timing = parts.timing;
@@ -236,6 +260,9 @@ pub fn run_session_live(
         }
     });
     let mut client = build_controller(scenario, &parts, start, sink)?;
+    if let Some(from) = controller_fault_from {
+        client = client.with_reference_length_fault(from);
+    }
 
     // Robot-initiated, as on the real machine: the MPMCA binds and waits, the plant sends its
     // first state to it.
@@ -281,9 +308,7 @@ pub fn run_session_live(
     let (vehicle_report, source) =
         vehicle_out.map_err(|_| anyhow::anyhow!("the vehicle node panicked"))?;
     let vehicle_report = vehicle_report.context("vehicle node")?;
-    if let Some(e) = client.error() {
-        anyhow::bail!("the controller failed: {e}");
-    }
+    let controller_error = client.error().map(str::to_string);
     let mpmca_end = mpmca_out.context("MPMCA node")?.end;
     drop(client);
 
@@ -318,6 +343,7 @@ pub fn run_session_live(
         vehicle_node: vehicle_report,
         vehicle_inputs,
         vehicle_references,
+        controller_error,
     })
 }
 

@@ -17,7 +17,7 @@ use cuebench::foxglove::{
 use cuebench::run_folder::{utc_timestamp, write_run_plots, RunFolder, RunInfo, Summary};
 use cuebench::scenario::limits::check_duration;
 use cuebench::scenario::resolve;
-use cuebench::session::{run_session_live, SessionParts, SessionResult};
+use cuebench::session::{run_session_with_fault, SessionParts, SessionResult};
 
 use super::progress::CycleProgress;
 
@@ -46,6 +46,10 @@ pub struct Args {
     /// ADDR, default 127.0.0.1:8765 (loopback); the same topics as `recording.mcap`.
     #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = LIVE_DEFAULT_ADDR)]
     pub live: Option<SocketAddr>,
+    /// Test hook: from this answered cycle on, hand the MPMCA a prediction one sample short,
+    /// so its step fails as on a horizon mismatch (the error path's integration test).
+    #[arg(long, hide = true)]
+    pub fault_controller_from_cycle: Option<u64>,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -93,7 +97,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         },
         None => None,
     };
-    let result = run_session_live(
+    let result = run_session_with_fault(
         &scenario,
         Some(Box::new(move |n| {
             if n % 25 == 0 {
@@ -101,6 +105,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
         })),
         live.as_ref().map(|v| v.tap()),
+        args.fault_controller_from_cycle,
     )
     .with_context(|| format!("session `{}`", scenario.name));
     if let Some(view) = live {
@@ -138,7 +143,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .map_or("none".to_string(), |s| s.to_string()),
             result.plant_node.server.late
         );
+        if let Some(e) = &result.controller_error {
+            println!("controller error: {e}");
+        }
         println!("run folder: {}", folder.path().display());
+    }
+    if let Some(e) = &result.controller_error {
+        anyhow::bail!(
+            "session `{}`: the controller failed: {e} (the record up to it is in {})",
+            scenario.name,
+            folder.path().display()
+        );
     }
     // A session that ended early did not run as asked: say why, and fail (the folder keeps
     // everything recorded up to the end).
@@ -254,6 +269,7 @@ pub fn write_outputs(
         "overruns": node.overruns,
         "measurement_lag_cycles": result.measurement_lag_cycles,
     });
+    json["controller_error"] = serde_json::json!(result.controller_error);
     json["format_version"] = serde_json::json!(SUMMARY_FORMAT_VERSION);
     json["run_folder"] = serde_json::json!(folder.path().display().to_string());
     let text = serde_json::to_string_pretty(&json)?;

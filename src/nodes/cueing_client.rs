@@ -54,6 +54,9 @@ pub struct CueingClient {
     deadline_misses: u64,
     sink: RecordSink,
     error: Option<String>,
+    /// Fault injection: from this answered cycle on, the MPMCA is handed one prediction sample
+    /// too few (see [`CueingClient::with_reference_length_fault`]).
+    reference_length_fault_from: Option<u64>,
 }
 
 /// The wall clock the controller's time budget and solve-time report use (the one the
@@ -95,7 +98,17 @@ impl CueingClient {
             deadline_misses: 0,
             sink,
             error: None,
+            reference_length_fault_from: None,
         }
+    }
+
+    /// Fault injection for tests of error reporting: from answered cycle `from` on, the MPMCA
+    /// is handed a prediction one sample shorter than its horizon, so [`Mpmca::step`] returns
+    /// its wiring error ([`controller::InputError::ReferenceLength`]) exactly as for a horizon
+    /// mismatch, and the cycle goes unanswered. No effect on the CWA.
+    pub fn with_reference_length_fault(mut self, from: u64) -> Self {
+        self.reference_length_fault_from = Some(from);
+        self
     }
 
     /// Real time only (an MPMCA with a budget): solve the problem at rest at `start`
@@ -168,11 +181,15 @@ impl MotionClient for CueingClient {
         record.late_count = message.delay;
         let (position, velocity, acceleration) = match &mut self.controller {
             CueingController::Mpmca { mpmca, budget } => {
+                let faulty = self
+                    .reference_length_fault_from
+                    .is_some_and(|from| self.cycles >= from);
+                let samples = self.prediction.len() - usize::from(faulty);
                 let input = CycleInput {
                     position: plant_setpoint.position,
                     velocity: plant_setpoint.velocity,
                     reference: OutputVector::from_column_slice(&current),
-                    reference_prediction: &self.prediction,
+                    reference_prediction: &self.prediction[..samples],
                 };
                 match mpmca.step(&input, &self.clock, *budget) {
                     Ok(out) => {
@@ -196,7 +213,8 @@ impl MotionClient for CueingClient {
                         (s.position, s.velocity, s.acceleration)
                     }
                     // A wiring error (prediction length): answer nothing, keep the reason for
-                    // the session's report.
+                    // the session's report (`SessionResult::controller_error`, `cuebench run`'s
+                    // summary and exit status, `cuebench mpmca`'s exit status).
                     Err(e) => {
                         let cycle = self.cycles;
                         self.error
