@@ -1,6 +1,6 @@
 //! The saved `scenario.toml` is the scenario that ran (issues 19 and 20): `cuebench run` with
-//! command-line overrides writes every default expanded (`[plant]` and `[controller.mpmca]`
-//! included) and the overrides applied; running that file again gives the same recording, to
+//! a user file and command-line overrides writes the typed spec back, every default expanded
+//! (`[plant]` and `[controller.mpmca]` included) and the overrides applied; running that file again gives the same recording, to
 //! the last bit, in every column that does not measure wall time.
 
 use std::path::{Path, PathBuf};
@@ -49,7 +49,21 @@ fn deterministic_columns(folder: &Path) -> Vec<String> {
 fn the_saved_scenario_reproduces_the_run() {
     let base = std::env::temp_dir().join(format!("cuebench-round-trip-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&base);
-    let first = run(&["--duration", "1.5"], &base.join("a"));
+    std::fs::create_dir_all(&base).unwrap();
+    // Non-default values in both typed sections (issue 20): IMU noise with its own seed (it
+    // changes every measured row, so the second run shows it was read back) and a shorter
+    // shifted-plan fallback.
+    let user = base.join("user.toml");
+    std::fs::write(
+        &user,
+        "[plant.imu]\nspecific_force_noise_std = 0.02\nseed = 5\n\
+         [controller.mpmca.fallback]\ncycles_before_braking = 4\n",
+    )
+    .unwrap();
+    let first = run(
+        &["--scenario", user.to_str().unwrap(), "--duration", "1.5"],
+        &base.join("a"),
+    );
     let saved = first.join("scenario.toml");
     let text = std::fs::read_to_string(&saved).unwrap();
     // The override is what was saved, and the typed sections are written out in full.
@@ -57,14 +71,34 @@ fn the_saved_scenario_reproduces_the_run() {
     assert_eq!(table["duration"].as_float(), Some(1.5), "{text}");
     let plant = table["plant"].as_table().expect("[plant] saved");
     assert_eq!(plant["transport_delay_s"].as_float(), Some(0.048));
+    assert_eq!(
+        plant["imu"]["specific_force_noise_std"].as_float(),
+        Some(0.02)
+    );
+    assert_eq!(plant["imu"]["seed"].as_integer(), Some(5));
+    assert!(
+        ["servo", "mount", "safety", "collision"]
+            .iter()
+            .all(|k| plant.contains_key(*k)),
+        "{text}"
+    );
     let mpmca = table["controller"]["mpmca"]
         .as_table()
         .expect("[controller.mpmca] saved");
     assert_eq!(mpmca["horizon_steps"].as_integer(), Some(409));
+    assert_eq!(
+        mpmca["fallback"]["cycles_before_braking"].as_integer(),
+        Some(4)
+    );
     assert!(
         mpmca.contains_key("limits") && mpmca.contains_key("weights"),
         "{text}"
     );
+    // The saved file is the typed spec: it loads to the scenario that ran.
+    let loaded = cuebench::scenario::resolve(saved.to_str().unwrap()).unwrap();
+    let ran = cuebench::scenario::resolve(user.to_str().unwrap()).unwrap();
+    assert_eq!(loaded.plant, ran.plant);
+    assert_eq!(loaded.controller, ran.controller);
 
     let second = run(&["--scenario", saved.to_str().unwrap()], &base.join("b"));
     let (a, b) = (
