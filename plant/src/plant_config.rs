@@ -78,6 +78,12 @@ impl PlantConfig {
         self.collision.validate(cms).map(|_| ())
     }
 
+    /// The control (RSI) cycle, s: `step_s × cycle_steps` (Table 1: 0.001 × 12 = 0.012). A
+    /// scenario's loader checks it equals the controller's cycle.
+    pub fn cycle_s(&self) -> f64 {
+        self.step_s * self.cycle_steps as f64
+    }
+
     /// The delay in physics steps, after checking step, cycle and delay.
     pub(crate) fn delay_steps(&self) -> Result<usize, PlantError> {
         let bad = |field: &str, message: String| PlantError::Config {

@@ -55,7 +55,7 @@ impl PlantServer {
     pub fn new(plant: Plant, retention: ReportRetention) -> Self {
         let start = plant.position();
         let flange = FlangePose::new(plant.cms());
-        let cycle_s = plant.config().step_s * plant.config().cycle_steps as f64;
+        let cycle_s = plant.config().cycle_s();
         Self {
             plant,
             start,

@@ -56,7 +56,7 @@ impl Scenario {
                 "the prediction is sampled at the controller's cycle",
             ));
         }
-        let plant_cycle = plant.step_s * plant.cycle_steps as f64;
+        let plant_cycle = plant.cycle_s();
         if (plant_cycle - mpc.cycle_time).abs() > CYCLE_TOLERANCE_S {
             return Err(self.inconsistent(
                 (
