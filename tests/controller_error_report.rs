@@ -1,5 +1,6 @@
 //! Issue 20, "errors surface": a controller error inside a real `cuebench run` reaches the
-//! session's report and the exit status in words, and the record up to it is kept. Before, the
+//! session's report and the exit status in words, the record up to it is kept, and the
+//! controller asks the plant for a controlled stop. Before, the
 //! cueing client kept the error, the session bailed out and `run` deleted the run folder; and
 //! before that the error was swallowed and the plant just stopped on missing commands.
 //!
@@ -16,9 +17,8 @@ fn a_controller_error_is_in_the_summary_and_the_exit_status_and_the_record_is_ke
         std::env::temp_dir().join(format!("cuebench-controller-error-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&base);
     std::fs::create_dir_all(&base).unwrap();
-    // A short horizon keeps the debug-build solves fast. Real time, so the plant counts the
-    // unanswered cycles late and stops after its limit instead of waiting a lockstep minute
-    // for each.
+    // A short horizon keeps the debug-build solves fast. Lockstep (the default): the failed
+    // controller asks for a controlled stop, so the session ends at once.
     let scenario = base.join("short.toml");
     std::fs::write(
         &scenario,
@@ -74,7 +74,15 @@ fn a_controller_error_is_in_the_summary_and_the_exit_status_and_the_record_is_ke
     // The record: the five cycles answered before the error (cycles 0..=4), then nothing.
     let recording = std::fs::read_to_string(folder.join("recording.csv")).unwrap();
     assert_eq!(recording.lines().count(), 1 + 5, "{recording}");
-    // The plant stopped on the missing commands (or the late replies), not silently.
-    assert!(summary["plant"]["stop"].is_object(), "{summary}");
+    // The plant stopped because the failed controller asked it to (RSI `<Stop>1</Stop>` in
+    // the reply to the state of cycle 5), not on missing commands after a wait per cycle.
+    let stop = &summary["plant"]["stop"];
+    assert_eq!(stop["reason"].as_str(), Some("stop requested"), "{summary}");
+    assert_eq!(stop["cycle"].as_u64(), Some(5), "{summary}");
+    assert_eq!(
+        summary["protocol"]["replies_late"].as_u64(),
+        Some(0),
+        "{summary}"
+    );
     let _ = std::fs::remove_dir_all(&base);
 }

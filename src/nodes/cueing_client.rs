@@ -134,10 +134,31 @@ impl CueingClient {
         self.cycles
     }
 
-    /// The first controller error, in words with its cycle, if one occurred (the cycle was
-    /// not answered, so the plant counts it missing and stops).
+    /// The first controller error, in words with its cycle, if one occurred (from that cycle
+    /// on the client records nothing and asks the plant for a controlled stop).
     pub fn error(&self) -> Option<&str> {
         self.error.as_deref()
+    }
+}
+
+impl CueingClient {
+    /// The reply of a cycle the controller could not compute (after its error, every cycle):
+    /// the set-point the plant follows, continued at its velocity without acceleration (what
+    /// the plant itself does on a missing command, so the motion stays smooth), sent with a
+    /// stop request ([`MotionClient::requests_stop`]). The plant brakes to rest under its own
+    /// control and ends the session at once, in lockstep too, instead of waiting a
+    /// [`crate::session::LOCKSTEP_PATIENCE`] for each missing reply.
+    fn stop_reply(&mut self, from: &SetpointState, start: &AxisVector) -> Correction {
+        let position = from.position + from.velocity * self.cycle_s;
+        self.setpoint.sent(SetpointState {
+            position,
+            velocity: from.velocity,
+        });
+        Correction {
+            position: std::array::from_fn(|i| position[i] - start[i]),
+            velocity: Some(std::array::from_fn(|i| from.velocity[i])),
+            acceleration: Some([0.0; N_AXES]),
+        }
     }
 }
 
@@ -179,7 +200,7 @@ impl MotionClient for CueingClient {
         }
         record.position_measured = message.state.position_actual;
         record.late_count = message.delay;
-        let (position, velocity, acceleration) = match &mut self.controller {
+        let step = match &mut self.controller {
             CueingController::Mpmca { mpmca, budget } => {
                 let faulty = self
                     .reference_length_fault_from
@@ -210,16 +231,16 @@ impl MotionClient for CueingClient {
                             self.deadline_misses += 1;
                         }
                         let s = &out.setpoint;
-                        (s.position, s.velocity, s.acceleration)
+                        Some((s.position, s.velocity, s.acceleration))
                     }
-                    // A wiring error (prediction length): answer nothing, keep the reason for
-                    // the session's report (`SessionResult::controller_error`, `cuebench run`'s
-                    // summary and exit status, `cuebench mpmca`'s exit status).
+                    // A wiring error (prediction length): keep the reason for the session's
+                    // report (`SessionResult::controller_error`, `cuebench run`'s summary and
+                    // exit status, `cuebench mpmca`'s exit status) and ask for a stop below.
                     Err(e) => {
                         let cycle = self.cycles;
                         self.error
                             .get_or_insert_with(|| format!("MPMCA at cycle {cycle}: {e}"));
-                        return None;
+                        None
                     }
                 }
             }
@@ -235,8 +256,12 @@ impl MotionClient for CueingClient {
                     o.copy_from_slice(v.as_slice());
                     o
                 };
-                (a(&s.position), a(&s.velocity), a(&s.acceleration))
+                Some((a(&s.position), a(&s.velocity), a(&s.acceleration)))
             }
+        };
+        let Some((position, velocity, acceleration)) = step else {
+            // Nothing recorded: the records end at the error.
+            return Some(self.stop_reply(&plant_setpoint, &start));
         };
         if let Some(shadow) = &mut self.shadow {
             let step = shadow.step(&current);
@@ -263,5 +288,10 @@ impl MotionClient for CueingClient {
             velocity: Some(velocity),
             acceleration: Some(acceleration),
         })
+    }
+
+    /// After a controller error every reply asks for a controlled stop.
+    fn requests_stop(&self) -> bool {
+        self.error.is_some()
     }
 }

@@ -80,4 +80,8 @@ impl<C: MotionClient> MotionClient for FaultyClient<C> {
         }
         Some(c)
     }
+
+    fn requests_stop(&self) -> bool {
+        self.inner.requests_stop()
+    }
 }

@@ -203,12 +203,23 @@ impl RsiClient {
     }
 
     /// Reply to the latest state with `correction` (echoing its IPOC).
-    pub fn reply(&mut self, _now: Duration, correction: &Correction) -> Result<(), ReplyError> {
+    pub fn reply(&mut self, now: Duration, correction: &Correction) -> Result<(), ReplyError> {
+        self.reply_with_stop(now, correction, false)
+    }
+
+    /// [`RsiClient::reply`], with `stop` asking the robot for a controlled stop
+    /// (`<Stop>1</Stop>`, the RSI `Stop` input): a sensor that can no longer compute commands.
+    pub fn reply_with_stop(
+        &mut self,
+        _now: Duration,
+        correction: &Correction,
+        stop: bool,
+    ) -> Result<(), ReplyError> {
         let ipoc = self.pending_ipoc.ok_or(ReplyError::NoPendingState)?;
         let msg = SenMessage {
             ipoc,
             correction: *correction,
-            stop: false,
+            stop,
         };
         self.tx_len = msg.encode(&mut self.tx[..])?;
         self.tx_ready = true;

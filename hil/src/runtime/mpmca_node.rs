@@ -264,7 +264,8 @@ impl MpmcaNode {
                     // A correction that does not encode (NaN, |x| > 1e9 wire units) is not
                     // sent: the plant counts the cycle late and stops after its limit, as for
                     // a silent controller.
-                    if client.reply(clock.now(), &c).is_err() {
+                    let stop = controller.requests_stop();
+                    if client.reply_with_stop(clock.now(), &c, stop).is_err() {
                         invalid_corrections += 1;
                     }
                     if let Some(t) = client.poll_transmit() {

@@ -42,6 +42,13 @@ pub trait MotionClient {
         message: &RobMessage,
         reference: Option<&Reference>,
     ) -> Option<Correction>;
+
+    /// Whether the replies ask the robot for a controlled stop (`<Stop>1</Stop>`): asked after
+    /// each [`MotionClient::on_state`], `true` once the controller can no longer compute
+    /// commands (its error is its own to report). Default: never.
+    fn requests_stop(&self) -> bool {
+        false
+    }
 }
 
 /// The vehicle behind the reference channel (helicopter + pilot + prediction, or a dummy).

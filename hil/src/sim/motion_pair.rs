@@ -224,7 +224,7 @@ impl MotionPair {
                     };
                     if let Some(c) = controller.on_state(&m, current) {
                         // A state superseded meanwhile has no pending IPOC: skip quietly.
-                        let _ = client.reply(now, &c);
+                        let _ = client.reply_with_stop(now, &c, controller.requests_stop());
                         if let Some(t) = client.poll_transmit() {
                             net.send(now, CONTROLLER_ADDR, t.destination, t.payload);
                         }
