@@ -203,28 +203,65 @@ fn the_typed_sections_are_their_owners_types_with_their_defaults() {
     assert_eq!(s.controller.mpmca.horizon_steps, 409);
 }
 
+/// A `[plant.mount]` overlay whose x axis is `{ x }` and whose other five axes are the
+/// defaults.
+fn mount_axes(x: &str) -> String {
+    format!(
+        "[plant.mount]\naxes = [{{ {x} }}, {{ frequency_rad_s = 21.1, damping_ratio = 0.06 }}, \
+         {{ frequency_rad_s = 27.0, damping_ratio = 0.1 }}, \
+         {{ frequency_rad_s = 60.0, damping_ratio = 0.2 }}, \
+         {{ frequency_rad_s = 60.0, damping_ratio = 0.2 }}, \
+         {{ frequency_rad_s = 60.0, damping_ratio = 0.2 }}]\n"
+    )
+}
+
+/// Each (overlay, key, words): loading the overlay as the user's file fails at `key`, in the
+/// user's file, with a message containing the words.
+fn assert_key_errors(cases: &[(&str, &str, &str)]) {
+    for (text, key, what) in cases {
+        let (file, path, message) = key_error(from_overlay_str(text, USER));
+        assert_eq!((file.as_str(), path.as_str()), (USER, *key), "{text}");
+        assert!(message.contains(what), "{text}: {message}");
+    }
+}
+
 #[test]
 fn a_wrong_key_or_type_in_a_typed_section_fails_at_load_naming_file_and_key() {
+    let unknown_mount_key =
+        mount_axes("frequency_rad_s = 24.2, damping_ratio = 0.13, stiffness = 1.0");
     let cases = [
         // Unknown keys, at every depth.
         (
-            "[plant.mount]\naxes = [{ frequency_rad_s = 24.2, damping_ratio = 0.13, stiffness = 1.0 },\n\
-             { frequency_rad_s = 21.1, damping_ratio = 0.06 }, { frequency_rad_s = 27.0, damping_ratio = 0.1 },\n\
-             { frequency_rad_s = 60.0, damping_ratio = 0.2 }, { frequency_rad_s = 60.0, damping_ratio = 0.2 },\n\
-             { frequency_rad_s = 60.0, damping_ratio = 0.2 }]\n",
+            unknown_mount_key.as_str(),
             "plant.mount.axes[0].stiffness",
             "unknown field",
         ),
-        ("[plant]\ntransport_delay = 0.05\n", "plant.transport_delay", "unknown field"),
-        ("[plant.servo]\nstifness = 1e6\n", "plant.servo.stifness", "unknown field"),
+        (
+            "[plant]\ntransport_delay = 0.05\n",
+            "plant.transport_delay",
+            "unknown field",
+        ),
+        (
+            "[plant.servo]\nstifness = 1e6\n",
+            "plant.servo.stifness",
+            "unknown field",
+        ),
         (
             "[controller.mpmca.weights]\noutputs = [1.0, 1.0, 0.5, 10.0, 10.0, 10.0]\n",
             "controller.mpmca.weights.outputs",
             "unknown field",
         ),
         // Wrong types.
-        ("[plant]\ncycle_steps = 12.5\n", "plant.cycle_steps", "invalid type"),
-        ("[plant.imu]\nseed = \"one\"\n", "plant.imu.seed", "invalid type"),
+        (
+            "[plant]\ncycle_steps = 12.5\n",
+            "plant.cycle_steps",
+            "invalid type",
+        ),
+        (
+            "[plant.imu]\nseed = \"one\"\n",
+            "plant.imu.seed",
+            "invalid type",
+        ),
         (
             "[controller.mpmca]\nhorizon_steps = \"409\"\n",
             "controller.mpmca.horizon_steps",
@@ -241,26 +278,24 @@ fn a_wrong_key_or_type_in_a_typed_section_fails_at_load_naming_file_and_key() {
             "",
         ),
     ];
-    for (text, key, what) in cases {
-        let (file, path, message) = key_error(from_overlay_str(text, USER));
-        assert_eq!((file.as_str(), path.as_str()), (USER, key), "{text}");
-        assert!(message.contains(what), "{text}: {message}");
-    }
+    assert_key_errors(&cases);
 }
 
 #[test]
 fn a_bad_plant_value_fails_at_load_naming_file_and_key() {
+    let overdamped_mount = mount_axes("frequency_rad_s = 24.2, damping_ratio = 1.5");
     // Each of these was found only when the session built its plant before issue 20.
     let cases = [
         (
-            "[plant.mount]\naxes = [{ frequency_rad_s = 24.2, damping_ratio = 1.5 },\n\
-             { frequency_rad_s = 21.1, damping_ratio = 0.06 }, { frequency_rad_s = 27.0, damping_ratio = 0.1 },\n\
-             { frequency_rad_s = 60.0, damping_ratio = 0.2 }, { frequency_rad_s = 60.0, damping_ratio = 0.2 },\n\
-             { frequency_rad_s = 60.0, damping_ratio = 0.2 }]\n",
+            overdamped_mount.as_str(),
             "plant.mount.axes[0].damping_ratio",
             "[0, 1)",
         ),
-        ("[plant.servo]\nfeedforward = 2.0\n", "plant.servo.feedforward", "[0, 1]"),
+        (
+            "[plant.servo]\nfeedforward = 2.0\n",
+            "plant.servo.feedforward",
+            "[0, 1]",
+        ),
         (
             "[plant.safety]\nbraking_fraction = 0.0\n",
             "plant.safety.braking_fraction",
@@ -284,11 +319,7 @@ fn a_bad_plant_value_fails_at_load_naming_file_and_key() {
             "outside",
         ),
     ];
-    for (text, key, what) in cases {
-        let (file, path, message) = key_error(from_overlay_str(text, USER));
-        assert_eq!((file.as_str(), path.as_str()), (USER, key), "{text}");
-        assert!(message.contains(what), "{text}: {message}");
-    }
+    assert_key_errors(&cases);
 }
 
 #[test]
