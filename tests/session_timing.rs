@@ -8,6 +8,7 @@
 use std::net::SocketAddr;
 use std::time::Duration;
 
+use cuebench::run::{with_command_line, CommandLineOverrides};
 use cuebench::scenario::{from_overlay_str, ClockMode, Scenario};
 use cuebench::session::{
     mpmca_node_settings, plant_node_settings, vehicle_node_settings, SessionParts,
@@ -84,7 +85,14 @@ fn budget_pacing_and_reference_mode_follow_the_one_clock_key() {
 
     // Real time by the scenario's key, and by the command line's override: the same settings.
     let by_key = from_overlay_str("[clock]\nmode = \"realtime\"\n", "realtime.toml").unwrap();
-    let by_flag = lockstep.in_realtime().unwrap();
+    let by_flag = with_command_line(
+        lockstep,
+        CommandLineOverrides {
+            clock: Some(ClockMode::Realtime),
+            ..CommandLineOverrides::default()
+        },
+    )
+    .unwrap();
     for s in [&by_key, &by_flag] {
         let (budget, pacing, pulls, vehicle, patience) = clock_settings(s);
         // 0.8 of the 12 ms cycle.

@@ -11,8 +11,9 @@ use std::path::PathBuf;
 use anyhow::Context;
 use cuebench::foxglove::{LiveView, PlantMessages, Producer, Topic, LIVE_DEFAULT_ADDR};
 use cuebench::nodes::plant_server::ReportRetention;
+use cuebench::run::{with_command_line, CommandLineOverrides};
 use cuebench::scenario::limits::check_cycles;
-use cuebench::scenario::resolve;
+use cuebench::scenario::{resolve, ClockMode};
 use cuebench::session::{
     build_plant_server, motion_bind_address, plant_node_settings, SessionParts,
 };
@@ -86,10 +87,15 @@ fn summary_ms(s: &JitterSummary) -> String {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut scenario = resolve(&args.scenario)?;
-    if args.realtime {
-        scenario = scenario.in_realtime()?;
-    }
+    // `--realtime` is a layer on `[clock] mode`, as for `cuebench run`: everything that
+    // depends on the clock follows from the scenario's timing.
+    let scenario = with_command_line(
+        resolve(&args.scenario)?,
+        CommandLineOverrides {
+            clock: args.realtime.then_some(ClockMode::Realtime),
+            ..CommandLineOverrides::default()
+        },
+    )?;
     let parts = SessionParts::from_scenario(&scenario)?;
     let dt = parts.timing.cycle_s;
     if let Some(c) = args.cycles {

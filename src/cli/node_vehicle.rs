@@ -4,7 +4,8 @@
 use std::net::SocketAddr;
 
 use anyhow::Context;
-use cuebench::scenario::resolve;
+use cuebench::run::{with_command_line, CommandLineOverrides};
+use cuebench::scenario::{resolve, ClockMode};
 use cuebench::session::{build_vehicle_source, vehicle_node_settings};
 use hil::runtime::VehicleNode;
 
@@ -24,10 +25,15 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut scenario = resolve(&args.scenario)?;
-    if args.realtime {
-        scenario = scenario.in_realtime()?;
-    }
+    // `--realtime` is a layer on `[clock] mode`, as for `cuebench run`: everything that
+    // depends on the clock follows from the scenario's timing.
+    let scenario = with_command_line(
+        resolve(&args.scenario)?,
+        CommandLineOverrides {
+            clock: args.realtime.then_some(ClockMode::Realtime),
+            ..CommandLineOverrides::default()
+        },
+    )?;
     let timing = scenario.timing();
     let cycles = timing.cycles;
     let mut source = build_vehicle_source(&scenario, timing.cycle_s, cycles)?;
