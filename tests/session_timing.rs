@@ -8,7 +8,7 @@
 use std::net::SocketAddr;
 use std::time::Duration;
 
-use cuebench::run::{with_command_line, CommandLineOverrides};
+use cuebench::run::{resolve_with_realtime_flag, with_command_line, CommandLineOverrides};
 use cuebench::scenario::{from_overlay_str, ClockMode, Scenario};
 use cuebench::session::{
     mpmca_node_settings, plant_node_settings, vehicle_node_settings, SessionParts,
@@ -93,7 +93,16 @@ fn budget_pacing_and_reference_mode_follow_the_one_clock_key() {
         },
     )
     .unwrap();
-    for s in [&by_key, &by_flag] {
+    // As `cuebench mpmca`, `plant` and `vehicle` read theirs.
+    let by_node_flag = resolve_with_realtime_flag("default", true).unwrap();
+    assert_eq!(
+        resolve_with_realtime_flag("default", false)
+            .unwrap()
+            .timing()
+            .clock,
+        ClockMode::Lockstep
+    );
+    for s in [&by_key, &by_flag, &by_node_flag] {
         let (budget, pacing, pulls, vehicle, patience) = clock_settings(s);
         // 0.8 of the 12 ms cycle.
         assert_eq!(budget, Some(Duration::from_secs_f64(0.012 * 0.8)));

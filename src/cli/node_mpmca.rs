@@ -15,9 +15,8 @@ use anyhow::Context;
 use cuebench::foxglove::{
     session_label, LiveView, Producer, RecordMessages, Topic, LIVE_DEFAULT_ADDR,
 };
-use cuebench::run::{with_command_line, CommandLineOverrides};
+use cuebench::run::resolve_with_realtime_flag;
 use cuebench::run_folder::RecordingWriter;
-use cuebench::scenario::{resolve, ClockMode};
 use cuebench::session::{
     build_controller, motion_bind_address, mpmca_node_settings, neutral_position,
     with_vehicle_liveness, SessionParts,
@@ -61,15 +60,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    // `--realtime` is a layer on `[clock] mode`, as for `cuebench run`: everything that
-    // depends on the clock follows from the scenario's timing.
-    let scenario = with_command_line(
-        resolve(&args.scenario)?,
-        CommandLineOverrides {
-            clock: args.realtime.then_some(ClockMode::Realtime),
-            ..CommandLineOverrides::default()
-        },
-    )?;
+    let scenario = resolve_with_realtime_flag(&args.scenario, args.realtime)?;
     let parts = SessionParts::from_scenario(&scenario)?;
     // Budget (in `build_controller`) and pacing (here) from the same derived clock mode.
     let clock = parts.timing.clock;

@@ -11,9 +11,8 @@ use std::path::PathBuf;
 use anyhow::Context;
 use cuebench::foxglove::{LiveView, PlantMessages, Producer, Topic, LIVE_DEFAULT_ADDR};
 use cuebench::nodes::plant_server::ReportRetention;
-use cuebench::run::{with_command_line, CommandLineOverrides};
+use cuebench::run::resolve_with_realtime_flag;
 use cuebench::scenario::limits::check_cycles;
-use cuebench::scenario::{resolve, ClockMode};
 use cuebench::session::{
     build_plant_server, motion_bind_address, plant_node_settings, SessionParts,
 };
@@ -87,15 +86,7 @@ fn summary_ms(s: &JitterSummary) -> String {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    // `--realtime` is a layer on `[clock] mode`, as for `cuebench run`: everything that
-    // depends on the clock follows from the scenario's timing.
-    let scenario = with_command_line(
-        resolve(&args.scenario)?,
-        CommandLineOverrides {
-            clock: args.realtime.then_some(ClockMode::Realtime),
-            ..CommandLineOverrides::default()
-        },
-    )?;
+    let scenario = resolve_with_realtime_flag(&args.scenario, args.realtime)?;
     let parts = SessionParts::from_scenario(&scenario)?;
     let dt = parts.timing.cycle_s;
     if let Some(c) = args.cycles {

@@ -4,8 +4,7 @@
 use std::net::SocketAddr;
 
 use anyhow::Context;
-use cuebench::run::{with_command_line, CommandLineOverrides};
-use cuebench::scenario::{resolve, ClockMode};
+use cuebench::run::resolve_with_realtime_flag;
 use cuebench::session::{build_vehicle_source, vehicle_node_settings};
 use hil::runtime::VehicleNode;
 
@@ -25,15 +24,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    // `--realtime` is a layer on `[clock] mode`, as for `cuebench run`: everything that
-    // depends on the clock follows from the scenario's timing.
-    let scenario = with_command_line(
-        resolve(&args.scenario)?,
-        CommandLineOverrides {
-            clock: args.realtime.then_some(ClockMode::Realtime),
-            ..CommandLineOverrides::default()
-        },
-    )?;
+    let scenario = resolve_with_realtime_flag(&args.scenario, args.realtime)?;
     let timing = scenario.timing();
     let cycles = timing.cycles;
     let mut source = build_vehicle_source(&scenario, timing.cycle_s, cycles)?;

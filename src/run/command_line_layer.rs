@@ -36,6 +36,20 @@ pub fn with_command_line(
     Ok(scenario.with_layer("(command line)", layer)?)
 }
 
+/// The scenario `name` (a registered name or a file, [`crate::scenario::resolve`]) with the
+/// command line's `--realtime` as a layer on `[clock] mode` when `realtime` is set: how
+/// `cuebench mpmca`, `plant` and `vehicle` read theirs, so the pacing, the reference mode and
+/// the step budget of each process follow from its scenario's one clock mode.
+pub fn resolve_with_realtime_flag(name: &str, realtime: bool) -> anyhow::Result<Scenario> {
+    with_command_line(
+        crate::scenario::resolve(name)?,
+        CommandLineOverrides {
+            clock: realtime.then_some(ClockMode::Realtime),
+            ..CommandLineOverrides::default()
+        },
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -9,7 +9,7 @@ mod session_end;
 mod session_in_folder;
 mod session_outputs;
 
-pub use command_line_layer::{with_command_line, CommandLineOverrides};
+pub use command_line_layer::{resolve_with_realtime_flag, with_command_line, CommandLineOverrides};
 pub use live_view_start::start_live_view;
 pub use session_end::session_end_error;
 pub use session_in_folder::{new_run_folder, run_session_in_folder};
