@@ -42,6 +42,10 @@ pub struct Args {
     /// ADDR, default 127.0.0.1:8765 (loopback); the same topics as `recording.mcap`.
     #[arg(long, value_name = "ADDR", num_args = 0..=1, default_missing_value = LIVE_DEFAULT_ADDR)]
     pub live: Option<SocketAddr>,
+    /// Test hook: from this answered cycle on, hand the MPMCA a prediction one sample short,
+    /// so its step fails as on a horizon mismatch (the error path's integration test).
+    #[arg(long, hide = true)]
+    pub fault_controller_from_cycle: Option<u64>,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -55,7 +59,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let scenario = with_command_line(scenario, overrides)?;
     let folder = new_run_folder(&args.out, &scenario)?;
-    let cycles = cuebench::session::session_cycles(&scenario, scenario.prediction.dt);
+    let cycles = scenario.timing().cycles;
     let bar = CycleProgress::new(
         &scenario.name,
         cycles,
@@ -93,6 +97,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
         })),
         live.as_ref().map(|v| v.tap()),
+        args.fault_controller_from_cycle,
     );
     if let Some(view) = live {
         let stats = view.finish();
@@ -121,6 +126,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .map_or("none".to_string(), |s| s.to_string()),
             result.plant_node.server.late
         );
+        if let Some(e) = &result.controller_error {
+            println!("controller error: {e}");
+        }
         println!("run folder: {}", folder.path().display());
     }
     match session_end_error(&scenario.name, &result, folder.path()) {

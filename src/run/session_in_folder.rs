@@ -6,7 +6,7 @@ use std::path::Path;
 use crate::foxglove::LiveTap;
 use crate::run_folder::{utc_timestamp, RunFolder};
 use crate::scenario::Scenario;
-use crate::session::{run_session_live, Progress, SessionResult};
+use crate::session::{run_session_with_fault, Progress, SessionResult};
 
 /// A new run folder `<out>/<scenario name>-<UTC now>` holding `scenario.toml` (the merged
 /// scenario, complete).
@@ -20,17 +20,20 @@ pub fn new_run_folder(out: &Path, scenario: &Scenario) -> anyhow::Result<RunFold
     Ok(folder)
 }
 
-/// Runs `scenario`'s session ([`run_session_live`], `progress` and `live` handed on) for
-/// `folder`; on an error the folder is removed (nothing was recorded: the recording is
-/// written after the session) and the error says which session failed.
+/// Runs `scenario`'s session ([`run_session_with_fault`], `progress`, `live` and the test
+/// hook `controller_fault_from` handed on) for `folder`; on an error the folder is removed
+/// (nothing was recorded: the recording is written after the session) and the error says
+/// which session failed. A controller error is not such an error: it comes back in
+/// [`SessionResult::controller_error`] with the record up to it ([`super::session_end_error`]).
 pub fn run_session_in_folder(
     scenario: &Scenario,
     folder: &RunFolder,
     progress: Option<Progress>,
     live: Option<LiveTap>,
+    controller_fault_from: Option<u64>,
 ) -> anyhow::Result<SessionResult> {
     use anyhow::Context;
-    let result = run_session_live(scenario, progress, live)
+    let result = run_session_with_fault(scenario, progress, live, controller_fault_from)
         .with_context(|| format!("session `{}`", scenario.name));
     if result.is_err() {
         folder.discard();
@@ -56,7 +59,7 @@ mod tests {
             std::env::temp_dir().join(format!("cuebench-run-missing-{}", std::process::id()));
         let folder = new_run_folder(&parent, &s).unwrap();
         assert!(folder.file(crate::run_folder::SCENARIO_FILE).is_file());
-        let Err(e) = run_session_in_folder(&s, &folder, None, None) else {
+        let Err(e) = run_session_in_folder(&s, &folder, None, None, None) else {
             panic!("a session without its recorded inputs ran");
         };
         let text = format!("{e:#}");

@@ -25,8 +25,8 @@ fn run_info(scenario: &Scenario, result: &SessionResult) -> RunInfo {
 }
 
 /// Writes `result` into `folder`: `recording.csv`, `recording.mcap`, `summary.json` (the
-/// summary's metrics with the plant's and the protocol's figures, [`SUMMARY_FORMAT_VERSION`]
-/// and the folder) and the plots (with the step budget of `scenario`'s clock mode); returns
+/// summary's metrics with the plant's and the protocol's figures, `controller_error` (null,
+/// or the controller's error in words), [`SUMMARY_FORMAT_VERSION`] and the folder) and the plots (with the step budget of `scenario`'s clock mode); returns
 /// the summary and the JSON text written.
 pub fn write_outputs(
     folder: &RunFolder,
@@ -75,13 +75,14 @@ pub fn write_outputs(
         "overruns": node.overruns,
         "measurement_lag_cycles": result.measurement_lag_cycles,
     });
+    json["controller_error"] = serde_json::json!(result.controller_error);
     json["format_version"] = serde_json::json!(SUMMARY_FORMAT_VERSION);
     json["run_folder"] = serde_json::json!(folder.path().display().to_string());
     let text = serde_json::to_string_pretty(&json)?;
     std::fs::write(folder.file("summary.json"), &text)
         .with_context(|| format!("writing {}", folder.file("summary.json").display()))?;
     let budget = SessionParts::from_scenario(scenario)?
-        .step_budget(scenario.clock.mode)
+        .step_budget()
         .map(|b| b.as_secs_f64());
     write_run_plots(folder.path(), &result.records, budget)?;
     Ok((summary, text))
