@@ -6,25 +6,11 @@
 //! so a killed process leaves a parseable file). `--cms ADDR` is the legacy hello mode
 //! towards `cuebench plant --listen`.
 
-use std::io::LineWriter;
 use std::net::SocketAddr;
 use std::path::PathBuf;
-use std::time::Duration;
 
-use anyhow::Context;
-use cuebench::foxglove::{
-    session_label, LiveView, Producer, RecordMessages, Topic, LIVE_DEFAULT_ADDR,
-};
-use cuebench::run::resolve_with_realtime_flag;
-use cuebench::run_folder::RecordingWriter;
-use cuebench::session::{
-    build_controller, motion_bind_address, mpmca_node_settings, neutral_position,
-    with_vehicle_liveness, SessionParts,
-};
-use hil::runtime::MpmcaNode;
-
-/// Longest wait for the plant's first state after the first hello.
-const CMS_CONNECT_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(30);
+use cuebench::foxglove::LIVE_DEFAULT_ADDR;
+use cuebench::nodes::mpmca_process::{run_mpmca_process, MpmcaProcess};
 
 /// Options of `cuebench mpmca`.
 #[derive(clap::Args)]
@@ -60,122 +46,23 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let scenario = resolve_with_realtime_flag(&args.scenario, args.realtime)?;
-    let parts = SessionParts::from_scenario(&scenario)?;
-    // Budget (in `build_controller`) and pacing (here) from the same derived clock mode.
-    let clock = parts.timing.clock;
-    let mut writer = match &args.record {
-        Some(path) => Some(
-            RecordingWriter::new(LineWriter::new(
-                std::fs::File::create(path)
-                    .with_context(|| format!("cannot create {}", path.display()))?,
-            ))
-            .with_context(|| format!("writing {}", path.display()))?,
-        ),
-        None => None,
+    let process = MpmcaProcess {
+        scenario: args.scenario,
+        realtime: args.realtime,
+        rsi_listen: args.rsi_listen,
+        robot_timeout_s: args.robot_timeout_s,
+        cms: args.cms,
+        reference: args.reference,
+        record: args.record,
+        live: args.live,
     };
-    let record_path = args.record.clone();
-    let live = match args.live {
-        Some(addr) => {
-            let view = LiveView::start(
-                addr,
-                &Topic::of(&[Producer::Controller, Producer::Frames, Producer::Log]),
-                Some(RecordMessages::new(
-                    parts.cms.clone(),
-                    parts.plant.imu.offset_h,
-                    parts.cycle_s(),
-                    session_label(&scenario),
-                )),
-                None,
-                parts.measurement_lag_cycles(),
-            )?;
-            eprintln!("mpmca: live view on ws://{}", view.local_addr());
-            Some(view)
-        }
-        None => None,
-    };
-    let tap = live.as_ref().map(|v| v.tap());
-    let sink = Box::new(move |r: &cuebench::run_folder::CycleRecord| {
-        if let Some(t) = &tap {
-            t.record(r);
-        }
-        if let Some(w) = &mut writer {
-            if let Err(e) = w.write(r) {
-                eprintln!(
-                    "mpmca: cannot write {}: {e}",
-                    record_path
-                        .as_ref()
-                        .map_or(String::new(), |p| p.display().to_string())
-                );
-            }
-        }
-    });
-    // The controller starts from the neutral pose; the first state message resets it to the
-    // plant's measured position.
-    let mut client = build_controller(&scenario, &parts, neutral_position(&parts.mpc), sink)?;
-    let settings = match (args.rsi_listen, args.cms) {
-        (Some(listen), _) => {
-            let mut s = mpmca_node_settings(listen, None, args.reference, clock);
-            s.connect_timeout = Some(Duration::from_secs_f64(args.robot_timeout_s));
-            s
-        }
-        (None, Some(cms)) => {
-            // Nothing listening at --cms must not mean waiting forever without a word.
-            let mut s =
-                mpmca_node_settings(motion_bind_address(cms), Some(cms), args.reference, clock);
-            s.connect_timeout = Some(CMS_CONNECT_TIMEOUT);
-            s
-        }
-        (None, None) => anyhow::bail!("give --rsi-listen ADDR (or the legacy --cms ADDR)"),
-    };
-    let settings = with_vehicle_liveness(settings, &scenario);
-    let node = MpmcaNode::bind(settings)
-        .with_context(|| format!("binding the MPMCA's motion socket {}", settings.bind))?;
-    match args.rsi_listen {
-        Some(_) => eprintln!(
-            "mpmca: waiting for the robot on {}, references on {}",
-            node.motion_addr()?,
-            args.reference
-        ),
-        None => eprintln!(
-            "mpmca: motion socket {} (hello to {}), references on {}",
-            node.motion_addr()?,
-            settings
-                .client
-                .peer
-                .map_or(String::new(), |p| p.to_string()),
-            args.reference
-        ),
-    }
-    let outcome = node.run(&mut client);
-    if let Some(view) = live {
-        let stats = view.finish();
-        eprintln!(
-            "mpmca: live view: {} client(s), {} frames sent",
-            stats.server.clients, stats.server.frames_sent
-        );
-    }
-    let report = match outcome {
-        Err(hil::runtime::NodeError::NoPeer(waited)) => anyhow::bail!(
-            "MPMCA node: no state from the robot {} within {} s (is `cuebench plant` or the CMS \
-             running and pointed at this address?)",
-            match (args.rsi_listen, args.cms) {
-                (Some(l), _) => format!("on {l}"),
-                (None, Some(c)) => format!("at {c} after saying hello"),
-                (None, None) => String::new(),
-            },
-            waited.as_secs_f64()
-        ),
-        other => other.context("MPMCA node")?,
-    };
+    let end = run_mpmca_process(&process, &mut |line| eprintln!("{line}"))?;
+    let report = &end.report;
     println!(
         "mpmca: {} cycles answered; reference timeouts {}; invalid corrections {}; ended: {}",
-        client.cycles(),
-        report.reference_timeouts,
-        report.invalid_corrections,
-        report.end
+        end.cycles, report.reference_timeouts, report.invalid_corrections, report.end
     );
-    if let Some(e) = client.error() {
+    if let Some(e) = &end.controller_error {
         anyhow::bail!("MPMCA node: the controller failed: {e}");
     }
     if let hil::runtime::MpmcaEnd::VehicleDead(_) = report.end {

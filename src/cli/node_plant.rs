@@ -8,16 +8,9 @@
 use std::net::{SocketAddr, ToSocketAddrs};
 use std::path::PathBuf;
 
-use anyhow::Context;
-use cuebench::foxglove::{LiveView, PlantMessages, Producer, Topic, LIVE_DEFAULT_ADDR};
-use cuebench::nodes::plant_server::ReportRetention;
-use cuebench::run::resolve_with_realtime_flag;
-use cuebench::scenario::limits::check_cycles;
-use cuebench::session::{
-    build_plant_server, motion_bind_address, plant_node_settings, SessionParts,
-};
+use cuebench::foxglove::LIVE_DEFAULT_ADDR;
+use cuebench::nodes::plant_process::{run_plant_process, PlantProcess};
 use hil::clock::JitterSummary;
-use hil::runtime::PlantNode;
 
 /// Options of `cuebench plant`.
 #[derive(clap::Args)]
@@ -86,65 +79,19 @@ fn summary_ms(s: &JitterSummary) -> String {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let scenario = resolve_with_realtime_flag(&args.scenario, args.realtime)?;
-    let parts = SessionParts::from_scenario(&scenario)?;
-    let dt = parts.timing.cycle_s;
-    if let Some(c) = args.cycles {
-        check_cycles(c, dt).map_err(|m| anyhow::anyhow!("--cycles {m}"))?;
-    }
-    let cycles = args.cycles.unwrap_or(parts.timing.cycles);
-    let mut server = build_plant_server(&scenario, &parts, ReportRetention::Newest)?;
-    let live = match args.live {
-        Some(addr) => {
-            let view = LiveView::start(
-                addr,
-                &Topic::of(&[Producer::Plant, Producer::Frames, Producer::Log]),
-                None,
-                Some(PlantMessages::new(
-                    &parts.cms,
-                    Some((parts.plant.imu.offset_h, dt)),
-                )),
-                0,
-            )?;
-            eprintln!("plant: live view on ws://{}", view.local_addr());
-            let tap = view.tap();
-            server.set_report_tap(Box::new(move |r| tap.report(r)));
-            Some(view)
-        }
-        None => None,
+    let process = PlantProcess {
+        scenario: args.scenario,
+        realtime: args.realtime,
+        sensor: args.sensor,
+        bind: args.bind,
+        listen: args.listen,
+        cycles: args.cycles,
+        late_limit: args.late_limit,
+        record: args.record,
+        live: args.live,
     };
-    let (local, sensor) = match (args.sensor, args.listen) {
-        (Some(sensor), _) => (
-            args.bind.unwrap_or_else(|| motion_bind_address(sensor)),
-            Some(sensor),
-        ),
-        (None, Some(listen)) => (listen, None),
-        (None, None) => anyhow::bail!("give --sensor HOST:PORT (or the legacy --listen ADDR)"),
-    };
-    let mut settings = plant_node_settings(local, sensor, dt, cycles, parts.timing.clock);
-    settings.record = args.record.clone();
-    settings.server.late_limit = args.late_limit;
-    let node = PlantNode::bind(settings).with_context(|| format!("binding {local}"))?;
-    match sensor {
-        Some(s) => eprintln!(
-            "plant: robot-initiated RSI from {} to the sensor at {s}",
-            node.local_addr()?
-        ),
-        None => eprintln!(
-            "plant: waiting for a hello on {} (legacy mode)",
-            node.local_addr()?
-        ),
-    }
-    let outcome = node.run(&mut server);
-    if let Some(view) = live {
-        let stats = view.finish();
-        eprintln!(
-            "plant: live view: {} client(s), {} frames sent",
-            stats.server.clients, stats.server.frames_sent
-        );
-    }
-    let report = outcome.context("plant node")?;
-    let s = server.summary();
+    let end = run_plant_process(&process, &mut |line| eprintln!("{line}"))?;
+    let (report, s) = (&end.report, &end.summary);
     println!(
         "plant: {} cycles, {} fresh, {} late, {} stale, {} unknown IPOC, {} foreign, {} \
          undecodable replies, min clearance {:.3} m, stop {}",
@@ -158,7 +105,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         s.clearance_min_m,
         s.stop.as_ref().map_or("none".into(), |e| e.to_string())
     );
-    if parts.timing.realtime() {
+    if end.realtime {
         println!(
             "plant: cycle-start lateness {}; period {}; period while stopping {}; overruns {}",
             summary_ms(&report.jitter),

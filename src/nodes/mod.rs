@@ -5,6 +5,8 @@
 pub mod cueing_client;
 pub mod felt_motion;
 pub mod flange_pose;
+pub mod mpmca_process;
+pub mod plant_process;
 pub mod plant_server;
 pub mod plant_setpoint_tracker;
 pub mod vehicle_source;
