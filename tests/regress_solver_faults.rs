@@ -1,7 +1,8 @@
 //! Solver faults (issue 9): the MPMCA's QP solver (the real default solver behind
 //! `regress::FaultySolver`) times out or fails on chosen cycles; the controller's fallback
 //! (an unfinished iterate when a solve runs out of time after a Newton step; otherwise the
-//! shifted previous plan for `cycles_before_braking` = 5 cycles, then braking) must keep the machine inside its limits without the plant having to stop.
+//! shifted previous plan for `cycles_before_braking` = 5 cycles, then the jerk-limited
+//! braking plan) must keep the machine inside its limits without the plant having to stop.
 
 mod regress_common;
 use regress_common::{assert_common_criteria, figure, run};
@@ -28,11 +29,10 @@ fn solver_failing_for_twenty_cycles_brakes_and_keeps_positions_and_velocities_in
     assert_eq!(figure(&r, "stopped"), 0.0, "the plant never had to stop");
     assert_eq!(figure(&r, "position_excess_max"), 0.0);
     assert!(figure(&r, "peak_velocity_ratio") <= 1.0);
-    // Known issue (waived in the registry, strict): the braking plan commands the full
-    // acceleration limit in a step and the emulator's servo overshoots it. Bounded here from
-    // both sides so a fix (ratio ≤ 1) or a regression (> 1.02) shows up. With a 0.5 s
-    // `braking_ramp` this run peaks at 0.986 instead of 1.0048 (not the default: config.rs).
+    // The braking plan is jerk-limited (`braking_ramp` 0.5 s by default): it never steps the
+    // acceleration to the limit, so the servo does not overshoot it (unramped, this run
+    // peaked at 1.0048·a_max and needed a waiver; ramped 0.986).
     let acc = figure(&r, "peak_acceleration_ratio");
-    assert!(acc > 1.0 && acc <= 1.02, "peak |q̈|/limit {acc}");
+    assert!(acc <= 1.0, "peak |q̈|/limit {acc}");
     assert_common_criteria(&r);
 }

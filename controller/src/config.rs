@@ -264,10 +264,10 @@ pub struct FallbackSettings {
     /// (so a full braking deceleration is reached in this time), and ease it back to zero as
     /// the axis comes to rest, instead of switching to the braking acceleration (0.9·a_max on
     /// every moving axis) in one cycle. The position limits still get the deceleration they
-    /// need at once. 0 (default): the unramped braking plan. Not the default because a ramp
-    /// can carry the state past the QP's braking chords at a_b = 0.9·a_max (the filter keeps
-    /// it stoppable at a_max only), so the next QPs are infeasible until the axes stop
-    /// (`controller/tests/solver_agreement.rs`' recorded QPs with a 0.5 s ramp).
+    /// need at once, and each ramped step is held inside the QP's braking chords
+    /// (`SafetyFilter::inside_brake_rows`: unclamped, a ramp carried the state where the next
+    /// QPs were infeasible). Default 0.5 s (a jerk of at most 2·a_max per s, far below the
+    /// solved plans' own); 0: the unramped braking plan (0.9·a_max on every moving axis).
     pub braking_ramp: f64,
 }
 
@@ -276,7 +276,7 @@ impl Default for FallbackSettings {
         Self {
             cycles_before_braking: 5,
             apply_iterate: true,
-            braking_ramp: 0.0,
+            braking_ramp: 0.5,
         }
     }
 }

@@ -5,6 +5,7 @@ use serde::Serialize;
 
 use crate::config::AxisLimits;
 use crate::dims::*;
+use crate::qp::BrakeRow;
 
 /// The set-point of one cycle: the state reached after one step and the acceleration applied
 /// during it (SI, axis order rail, A1..A6, cabin).
@@ -132,6 +133,37 @@ impl SafetyFilter {
                 }
             }
             a
+        })
+    }
+
+    /// `a` changed as little as needed for the next state of the exact double integrator,
+    /// (q + v·dt + ½a·dt², v + a·dt), to satisfy every braking row `rows` (the QP's chords of
+    /// the braking set at a_b, `QpBuilder::brake_rows`), within ±a_max. A ramped braking plan
+    /// passes through this so the state it reaches stays where the next QP is feasible; where
+    /// no acceleration within the limit satisfies a row the limit towards it is kept.
+    pub fn inside_brake_rows(
+        &self,
+        rows: &[BrakeRow],
+        q: &AxisVector,
+        v: &AxisVector,
+        a: &AxisVector,
+        dt: f64,
+    ) -> AxisVector {
+        let mut out = *a;
+        for row in rows {
+            let i = row.axis;
+            // row·(q', v') ≤ upper, linear in a: gain·a ≤ room.
+            let gain = row.coef_q * 0.5 * dt * dt + row.coef_v * dt;
+            let room = row.upper - row.coef_q * (q[i] + v[i] * dt) - row.coef_v * v[i];
+            if gain > 0.0 {
+                out[i] = out[i].min(room / gain);
+            } else if gain < 0.0 {
+                out[i] = out[i].max(room / gain);
+            }
+        }
+        AxisVector::from_fn(|i, _| {
+            let amax = self.acceleration_max[i];
+            out[i].clamp(-amax, amax)
         })
     }
 

@@ -54,7 +54,7 @@ fn lateral_reference(t: f64) -> OutputVector {
 fn failures_follow_shifted_plan_then_brake() {
     let n = 30;
     let mut config = common::config_with_horizon(n);
-    // The unramped braking plan (the default; the ramped one: the test below).
+    // The unramped braking plan (the default ramped one: the test below).
     config.fallback.braking_ramp = 0.0;
     let neutral = common::neutral_axes(&config);
     let good = 60;
@@ -348,4 +348,47 @@ fn a_ramped_braking_plan_limits_the_jerk_and_still_comes_to_rest() {
         a_prev.amax() < 1e-9,
         "still accelerating at rest: {a_prev:?}"
     );
+}
+
+#[test]
+fn a_ramped_brake_is_held_inside_the_qps_braking_chords() {
+    // The rail 25 cm short of its upper limit, moving towards it at 0.675 m/s (inside the
+    // chords; stopping needs ≥ 0.91 m/s² of its 1.078) with a ramped deceleration of only 0.1 m/s²: the next state
+    // would leave the chords of the braking
+    // set at a_b = 0.9·a_max (the QP's rows), so the acceleration is lowered until every row
+    // holds (here within the limit); far from the limits nothing changes.
+    let config = common::config_with_horizon(10);
+    let builder = controller::qp_builder::QpBuilder::new(&config);
+    let rows = builder.brake_rows();
+    let safety = SafetyFilter::new(&config.limits);
+    let dt = 0.012;
+    let next_worst = |q: &AxisVector, v: &AxisVector, a: &AxisVector| {
+        rows.iter()
+            .filter(|r| r.upper.is_finite())
+            .map(|r| {
+                let i = r.axis;
+                let (qn, vn) = (q[i] + v[i] * dt + 0.5 * a[i] * dt * dt, v[i] + a[i] * dt);
+                r.coef_q * qn + r.coef_v * vn - r.upper
+            })
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let mut q = common::neutral_axes(&config);
+    q[0] = config.limits.position_max[0] - 0.25;
+    let mut v = AxisVector::zeros();
+    v[0] = 0.675;
+    let mut weak = AxisVector::zeros();
+    weak[0] = -0.1;
+    assert!(
+        next_worst(&q, &v, &weak) > 0.0,
+        "the test needs a weak brake"
+    );
+
+    let held = safety.inside_brake_rows(&rows, &q, &v, &weak, dt);
+    assert!(next_worst(&q, &v, &held) <= 1e-12, "{held:?}");
+    assert!(held[0] < weak[0] && held[0] >= -config.limits.acceleration_max[0]);
+    assert_eq!(held.fixed_rows::<7>(1), weak.fixed_rows::<7>(1));
+    // At the neutral pose the same brake already keeps every row: unchanged, bit for bit.
+    let q0 = common::neutral_axes(&config);
+    assert!(next_worst(&q0, &v, &weak) <= 0.0);
+    assert_eq!(safety.inside_brake_rows(&rows, &q0, &v, &weak, dt), weak);
 }

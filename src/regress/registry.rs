@@ -329,7 +329,7 @@ pub fn regress_registry(fixtures: &Path) -> Vec<RegressScenario> {
     ));
     out.push(solver_fault(
         "solver-failure",
-        "MPMCA, solves 40–59 return NaN (shifted plan 5 cycles, then braking)",
+        "MPMCA, solves 40–59 return NaN (shifted plan 5 cycles, then ramped braking)",
         SolverFault {
             cycles: 40..60,
             status: SolveStatus::NonFinite,
@@ -338,11 +338,6 @@ pub fn regress_registry(fixtures: &Path) -> Vec<RegressScenario> {
             stop: Some(false),
             shifted_plan_min: Some(1),
             braking_min: Some(1),
-            known_issue: Some(KnownIssue {
-                note: "the MPMCA's braking plan commands the full acceleration limit with a \
-                       step from the shifted plan; the emulator's servo overshoots it by ~1 %",
-                acceleration_ratio_max: 1.02,
-            }),
             ..Expectation::default()
         },
     ));
