@@ -271,8 +271,8 @@ impl QpBuilder {
     /// The braking rows of a state (the same for every stage): for each limited axis and each
     /// direction, the chords of the boundary q̇² = 2·a_b·(distance) between consecutive speeds
     /// 0, s_1, …, s_4.
-    pub fn brake_rows(&self) -> [BrakeRow; NB] {
-        self.brake
+    pub fn brake_rows(&self) -> &[BrakeRow; NB] {
+        &self.brake
     }
 }
 

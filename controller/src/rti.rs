@@ -340,7 +340,6 @@ impl<M: OutputModel> Mpmca<M> {
     /// `kind` (see [`Rollout`]).
     fn rollout(&mut self, x0: &StateVector, kind: Rollout) {
         let n = self.builder.stages();
-        let brake_rows = self.builder.brake_rows();
         self.work.x[0] = *x0;
         for k in 0..n {
             let x = self.work.x[k];
@@ -356,7 +355,8 @@ impl<M: OutputModel> Mpmca<M> {
                         self.work.u[k - 1]
                     };
                     let a = self.safety.braking_ramped(&q, &v, &prev, dt, ramp);
-                    self.safety.inside_brake_rows(&brake_rows, &q, &v, &a, dt)
+                    let rows = self.builder.brake_rows();
+                    self.safety.inside_brake_rows(rows, &q, &v, &a, dt)
                 } else {
                     self.safety.braking_acceleration(&q, &v, dt)
                 };

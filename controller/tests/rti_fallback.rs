@@ -383,12 +383,12 @@ fn a_ramped_brake_is_held_inside_the_qps_braking_chords() {
         "the test needs a weak brake"
     );
 
-    let held = safety.inside_brake_rows(&rows, &q, &v, &weak, dt);
+    let held = safety.inside_brake_rows(rows, &q, &v, &weak, dt);
     assert!(next_worst(&q, &v, &held) <= 1e-12, "{held:?}");
     assert!(held[0] < weak[0] && held[0] >= -config.limits.acceleration_max[0]);
     assert_eq!(held.fixed_rows::<7>(1), weak.fixed_rows::<7>(1));
     // At the neutral pose the same brake already keeps every row: unchanged, bit for bit.
     let q0 = common::neutral_axes(&config);
     assert!(next_worst(&q0, &v, &weak) <= 0.0);
-    assert_eq!(safety.inside_brake_rows(&rows, &q0, &v, &weak, dt), weak);
+    assert_eq!(safety.inside_brake_rows(rows, &q0, &v, &weak, dt), weak);
 }
