@@ -19,6 +19,7 @@ pub mod output_model;
 pub mod qp;
 pub mod qp_builder;
 pub mod riccati;
+mod riccati_kernels;
 pub mod rti;
 pub mod safety_filter;
 pub mod solver;

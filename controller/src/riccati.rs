@@ -15,7 +15,8 @@ use nalgebra::SVector;
 
 use crate::dims::*;
 use crate::mat_vec;
-use crate::qp::{BrakeRow, StageQp};
+use crate::qp::{BrakeRow, StageCost, StageDynamics, StageQp};
+use crate::riccati_kernels::{self as kernels, Cols, InputCols, Lanes};
 
 /// Per-stage Hessian shifts added to the QP's own Hessian before factorising.
 #[derive(Clone, Debug, PartialEq)]
@@ -80,10 +81,11 @@ impl InputCholesky {
     }
 }
 
-/// Cholesky factor of the symmetric `a` (column-major); None unless positive definite with
-/// finite entries.
-#[inline]
-fn cholesky(a: &[[f64; NU]; NU]) -> Option<InputCholesky> {
+/// Cholesky factor of the symmetric `a` (column-major, lower triangle read); None unless
+/// positive definite with finite entries. `between(j)` runs after column j: independent work
+/// placed there executes while the column's serial square root and division are in flight.
+#[inline(always)]
+fn cholesky(a: &[[f64; NU]; NU], mut between: impl FnMut(usize)) -> Option<InputCholesky> {
     let mut f = InputCholesky::ZERO;
     for j in 0..NU {
         let mut d = a[j][j];
@@ -104,55 +106,58 @@ fn cholesky(a: &[[f64; NU]; NU]) -> Option<InputCholesky> {
             }
             f.l[j][i] = v * f.inv_diag[j];
         }
+        between(j);
     }
     Some(f)
 }
 
 /// Floating-point operations (a multiply-add counts 2) of one stage of [`Riccati::factor`],
-/// counted from its loops: the work a GFLOP/s figure of the factorisation divides by. Per term,
-/// in the order the loop body does them (N_OM = 6 dense OM rows, block starts 0, IV, IO):
-/// - F = PA: NX columns of N_OM axpys of length NX, plus the dt·P[:, j − IV] axpy of the IV
-///   velocity columns;
-/// - G = PB: NU columns of h·P[:, i] + dt·P[:, IV + i] (two multiplies and an add per row) and
-///   N_OM axpys, each of length NX;
-/// - H_xx = Q + A'F from each column's block start: N_OM axpys of NX − start rows, plus the
-///   double-integrator sums (one add on each position row and a multiply and two adds on each
-///   velocity row that lie at or below the block start);
-/// - H_ux' = S' + B'F: NX columns of NU (two multiplies and two adds) and N_OM axpys of NU;
-/// - H_uu = R + B'G: NU columns of NU (two multiplies and two adds) and N_OM axpys of NU, then the
+/// counted from the loops of [`crate::riccati_kernels`] over the NX useful rows (the padding
+/// rows are not counted): the work a GFLOP/s figure of the factorisation divides by. Per term,
+/// in the order the stage does them (N_OM = 6 dense OM rows, block starts 0, IV, IO):
+/// - F = PA: NX columns of N_OM axpys of length NX, plus the dt·P[:, j − IV] multiply-add of
+///   the IV velocity columns;
+/// - G = PB: NU columns of h·P[:, i] + dt·P[:, IV + i] (a multiply and a multiply-add per row)
+///   and N_OM axpys, each of length NX;
+/// - H_uu = R + B'G: NU columns of NU (two multiply-adds) and N_OM axpys of NU, then the
 ///   symmetrisation (an add and a multiply per pair) and the input shift;
+/// - H_ux' = S + A'G: NU columns of the double-integrator sums (an add on each position row,
+///   an add and a multiply-add on each velocity row) and N_OM axpys of NX;
 /// - the NU×NU Cholesky factor: Σ_j (j multiply-adds for the diagonal, (NU − 1 − j)(j
 ///   multiply-adds + one multiply) below it);
-/// - M = L⁻¹H_ux and K = −L'⁻¹M: NU(NU − 1)/2 axpys of length NX each, plus an NX-long scaling
-///   per row (and the negation of K's rows);
+/// - H_xx = Q + A'F from each column's block start: N_OM axpys of NX − start rows, plus the
+///   double-integrator sums (one add on each position row and a multiply-add and an add on each
+///   velocity row that lie at or below the block start);
+/// - M = L⁻¹H_ux and K = −L'⁻¹M: per column of H_ux two triangular solves of NU(NU − 1)/2
+///   multiply-adds and NU multiplies;
 /// - P's affine term P_{k+1}c_om: N_OM axpys of NX;
 /// - P = H_xx − M'M from each column's block start: NU axpys of NX − start rows, plus the
 ///   NX diagonal shifts.
 ///
-/// The finiteness check, the mirroring copies and the brake-row terms (at most 4 entries per
-/// braking row with a weight) are not counted.
+/// The finiteness check, the transposes and mirroring copies and the brake-row terms (at most
+/// 4 entries per braking row with a weight) are not counted. Stage 0 skips H_xx and P, so N
+/// times this count over-counts a factorisation by (4336 + 5206)/(N·25 074), 0.09 % at N = 409.
 pub const fn factor_flops_per_stage() -> usize {
     let axpy = 2;
     // Rows from each column's block start, summed over the NX columns.
     let block_rows = IV * NX + (IO - IV) * (NX - IV) + (NX - IO) * (NX - IO);
     let f = NX * N_OM * NX * axpy + (IO - IV) * NX * axpy;
     let g = NU * NX * (3 + N_OM * axpy);
-    // Position-block columns see both double-integrator row groups, velocity-block columns
-    // only the velocity rows, OM columns neither.
-    let hxx = N_OM * block_rows * axpy + IV * (N_AXES + 3 * N_AXES) + (IO - IV) * 3 * N_AXES;
-    let hux = NX * (NU * 2 * axpy + N_OM * NU * axpy);
     let huu = NU * (NU * 2 * axpy + N_OM * NU * axpy) + NU * (NU - 1) + NU;
+    let hux = NU * (N_AXES + 3 * N_AXES + N_OM * NX * axpy);
     let mut chol = 0;
     let mut j = 0;
     while j < NU {
         chol += j * axpy + (NU - 1 - j) * (j * axpy + 1);
         j += 1;
     }
-    let tri = NU * (NU - 1) / 2 * NX * axpy + NU * NX;
-    let m_and_k = 2 * tri + NU * NX;
+    // Position-block columns see both double-integrator row groups, velocity-block columns
+    // only the velocity rows, OM columns neither.
+    let hxx = N_OM * block_rows * axpy + IV * (N_AXES + 3 * N_AXES) + (IO - IV) * 3 * N_AXES;
+    let m_and_k = NX * 2 * (NU * (NU - 1) / 2 * axpy + NU);
     let p_c = N_OM * NX * axpy;
     let p = NU * block_rows * axpy + NX;
-    f + g + hxx + hux + huu + chol + m_and_k + p_c + p
+    f + g + huu + hux + chol + hxx + m_and_k + p_c + p
 }
 
 /// Factorisation storage, allocated once for `n` stages.
@@ -172,71 +177,32 @@ pub(crate) fn axpy<const L: usize>(y: &mut [f64; L], a: f64, x: &[f64; L]) {
     }
 }
 
-/// First row of the block (q, q̇ or OM states) that column `c` of a symmetric state matrix
-/// belongs to: the rows from there on are computed, the ones above are mirrored.
+/// The rank-one terms w·g g' of the weighted braking rows g of one state, added to the
+/// symmetric `q` (column-major columns of at least NX rows).
 #[inline(always)]
-fn block_start(c: usize) -> usize {
-    if c < IV {
-        0
-    } else if c < IO {
-        IV
-    } else {
-        IO
-    }
-}
-
-/// y[S..] += a·x[S..] (fixed bounds: vectorised by the compiler).
-#[inline(always)]
-fn axpy_from<const S: usize>(y: &mut [f64; NX], a: f64, x: &[f64; NX]) {
-    for r in S..NX {
-        y[r] += a * x[r];
-    }
-}
-
-/// Rows S.. of column c of H_xx = Q + A'F, with `v` = F[:, c] and `q` = Q[:, c] (A is the
-/// double integrator plus the OM rows `a_om_t`).
-#[inline(always)]
-fn hxx_column<const S: usize>(
-    col: &mut [f64; NX],
-    q: &[f64; NX],
-    v: &[f64; NX],
-    dt: f64,
-    a_om_t: &[[f64; NX]; N_OM],
+fn add_brake_rows<const R: usize>(
+    q: &mut [[f64; R]; NX],
+    rows: &[BrakeRow; NB],
+    w: &SVector<f64, NB>,
 ) {
-    col[S..].copy_from_slice(&q[S..]);
-    for i in 0..N_AXES {
-        if i >= S {
-            col[i] += v[i];
-        }
-        if IV + i >= S {
-            col[IV + i] += dt * v[i] + v[IV + i];
-        }
+    // Most states have no weighted row: one branch-free pass finds out.
+    let mut any = false;
+    for &wj in w.iter() {
+        any |= wj != 0.0;
     }
-    for l in 0..N_OM {
-        axpy_from::<S>(col, v[IO + l], &a_om_t[l]);
+    if !any {
+        return;
     }
-}
-
-/// Rows S.. of column c of P = H_xx − M'M (`m`: the rows of M = L⁻¹H_ux).
-#[inline(always)]
-fn p_column<const S: usize>(col: &mut [f64; NX], hxx: &[f64; NX], m: &[[f64; NX]; NU], c: usize) {
-    col[S..].copy_from_slice(&hxx[S..]);
-    for mi in m {
-        axpy_from::<S>(col, -mi[c], mi);
-    }
-}
-
-fn add_brake_rows(q: &mut StateMatrix, rows: &[BrakeRow; NB], w: &SVector<f64, NB>) {
     for (j, row) in rows.iter().enumerate() {
         let wj = w[j];
         if wj == 0.0 {
             continue;
         }
         let i = row.axis;
-        q[(i, i)] += wj * row.coef_q * row.coef_q;
-        q[(i, IV + i)] += wj * row.coef_q * row.coef_v;
-        q[(IV + i, i)] += wj * row.coef_q * row.coef_v;
-        q[(IV + i, IV + i)] += wj * row.coef_v * row.coef_v;
+        q[i][i] += wj * row.coef_q * row.coef_q;
+        q[IV + i][i] += wj * row.coef_q * row.coef_v;
+        q[i][IV + i] += wj * row.coef_q * row.coef_v;
+        q[IV + i][IV + i] += wj * row.coef_v * row.coef_v;
     }
 }
 
@@ -268,7 +234,7 @@ impl Riccati {
         self.factor_portable(qp, shift)
     }
 
-    /// [`Self::factor`] compiled for AVX2 and FMA (chosen at run time when the CPU has them).
+    /// [`Self::factor`] on AVX2/FMA registers (chosen at run time when the CPU has them).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     unsafe fn factor_avx2_fma(
@@ -276,102 +242,73 @@ impl Riccati {
         qp: &StageQp,
         shift: &HessianShift,
     ) -> Result<(), FactorError> {
-        self.factor_portable(qp, shift)
+        // SAFETY: the CPU has AVX2 and FMA (the caller's promise).
+        unsafe { self.factor_lanes::<kernels::Avx2>(qp, shift) }
     }
 
-    /// [`Self::factor`] compiled for the baseline target only (no run-time CPU dispatch); the
-    /// same arithmetic. Public so benchmarks can compare the two code paths.
-    #[inline(always)]
+    /// [`Self::factor`] compiled for the baseline target only (no run-time CPU dispatch): the
+    /// same kernels on plain four-lane arrays, with separate multiplies and adds (so its
+    /// results agree with the dispatched path's to rounding, not bit for bit). Public so
+    /// benchmarks can compare the two code paths.
     pub fn factor_portable(
         &mut self,
         qp: &StageQp,
         shift: &HessianShift,
     ) -> Result<(), FactorError> {
+        // SAFETY: `Portable` needs no CPU feature; the kernels' pointers stay in their arrays.
+        unsafe { self.factor_lanes::<kernels::Portable>(qp, shift) }
+    }
+
+    /// The backward recursion of the module docs, stage by stage on padded column-major
+    /// scratch (see [`crate::riccati_kernels`]); P is kept full and exactly symmetric (the
+    /// rows above each column's block are mirrored).
+    ///
+    /// # Safety
+    /// The CPU must support what `V`'s operations are compiled for.
+    #[inline(always)]
+    unsafe fn factor_lanes<V: Lanes>(
+        &mut self,
+        qp: &StageQp,
+        shift: &HessianShift,
+    ) -> Result<(), FactorError> {
         let n = qp.stages();
-        let mut p = qp.terminal_q;
-        for i in 0..NX {
-            p[(i, i)] += shift.x_diag[n][i];
+        let mut p = Cols::<NX>::ZERO;
+        for (col, q) in p.0.iter_mut().zip(&qp.terminal_q.data.0) {
+            col[..NX].copy_from_slice(q);
         }
-        add_brake_rows(&mut p, &qp.state[n].brake, &shift.brake_weight[n]);
-        // Column-major scratch (column j of a matrix is a contiguous array), so every product
-        // below is a sequence of fixed-length axpys the compiler vectorises.
-        let mut f = [[0.0; NX]; NX];
-        let mut g = [[0.0; NX]; NU];
-        let mut hxx = [[0.0; NX]; NX];
-        let mut hux_t = [[0.0; NX]; NU];
+        for i in 0..NX {
+            p.0[i][i] += shift.x_diag[n][i];
+        }
+        add_brake_rows(&mut p.0, &qp.state[n].brake, &shift.brake_weight[n]);
+        let mut f = Cols::<NX>::ZERO;
+        let mut g = Cols::<NU>::ZERO;
+        let mut hut = Cols::<NU>::ZERO;
+        let mut m = Cols::<NU>::ZERO;
+        let mut a_om_t = Cols::<N_OM>::ZERO;
+        let mut b_om_t = InputCols::<N_OM>::ZERO;
         for k in (0..n).rev() {
+            if k > 0 {
+                // The next stage's data (about 7 KB, not in L2 for the whole horizon) while
+                // this one computes.
+                // SAFETY: prefetching is only a hint, and the ranges lie inside the stage data.
+                unsafe {
+                    kernels::prefetch::<V, _>(&qp.cost[k - 1], std::mem::size_of::<StageCost>());
+                    kernels::prefetch::<V, _>(
+                        &qp.dynamics[k - 1],
+                        std::mem::size_of::<StageDynamics>(),
+                    );
+                }
+            }
             let dynamics = &qp.dynamics[k];
             let cost = &qp.cost[k];
             let dt = dynamics.dt;
-            let h = 0.5 * dt * dt;
-            // Rows of the OM blocks as contiguous arrays.
-            let a_om_t: [[f64; NX]; N_OM] =
-                std::array::from_fn(|l| std::array::from_fn(|j| dynamics.a_om[(l, j)]));
-            let b_om_t: [[f64; NU]; N_OM] =
-                std::array::from_fn(|l| std::array::from_fn(|i| dynamics.b_om[(l, i)]));
-            let pc = &p.data.0;
-            // F = P A: column j is P T[:, j] + Σ_l a_om[l, j] P[:, IO + l].
-            for (j, col) in f.iter_mut().enumerate() {
-                if j < IV {
-                    *col = pc[j];
-                } else if j < IO {
-                    for i in 0..NX {
-                        col[i] = pc[j][i] + dt * pc[j - IV][i];
-                    }
-                } else {
-                    *col = [0.0; NX];
-                }
-                for l in 0..N_OM {
-                    axpy(col, a_om_t[l][j], &pc[IO + l]);
-                }
-            }
-            // G = P B: column i is h P[:, i] + dt P[:, IV + i] + Σ_l b_om[l, i] P[:, IO + l].
-            for (i, col) in g.iter_mut().enumerate() {
-                for r in 0..NX {
-                    col[r] = h * pc[i][r] + dt * pc[IV + i][r];
-                }
-                for l in 0..N_OM {
-                    axpy(col, b_om_t[l][i], &pc[IO + l]);
-                }
-            }
-            // H_xx = Q + A'F (column c: A' F[:, c]); H_ux = S' + B'F, stored transposed.
-            let qc = &cost.q.data.0;
-            let sc = &cost.s.data.0;
-            for c in 0..NX {
-                let v = &f[c];
-                // H_xx and P are symmetric: only the rows of column c from its block on (see
-                // `block_start`) are computed, and mirrored below.
-                match block_start(c) {
-                    0 => hxx_column::<0>(&mut hxx[c], &qc[c], v, dt, &a_om_t),
-                    IV => hxx_column::<IV>(&mut hxx[c], &qc[c], v, dt, &a_om_t),
-                    _ => hxx_column::<IO>(&mut hxx[c], &qc[c], v, dt, &a_om_t),
-                }
-                let mut bu = [0.0; NU];
-                for i in 0..NU {
-                    bu[i] = sc[i][c] + h * v[i] + dt * v[IV + i];
-                }
-                for l in 0..N_OM {
-                    axpy(&mut bu, v[IO + l], &b_om_t[l]);
-                }
-                for i in 0..NU {
-                    hux_t[i][c] = bu[i];
-                }
-            }
-            // H_uu = R + B'G (column i), symmetrised, with the input shift.
-            let mut huu = cost.r.data.0;
-            for i in 0..NU {
-                let v = &g[i];
-                let mut bu = [0.0; NU];
-                for r in 0..NU {
-                    bu[r] = h * v[r] + dt * v[IV + r];
-                }
-                for l in 0..N_OM {
-                    axpy(&mut bu, v[IO + l], &b_om_t[l]);
-                }
-                for r in 0..NU {
-                    huu[i][r] += bu[r];
-                }
-            }
+            kernels::transpose_om(&dynamics.a_om, &dynamics.b_om, &mut a_om_t, &mut b_om_t);
+            // SAFETY (all kernels): every pointer they form lies in the arrays passed in; the
+            // CPU supports `V` (the caller's promise).
+            let mut huu = unsafe {
+                kernels::pb::<V>(&p, &dynamics.b_om, dt, &mut g);
+                kernels::huu::<V>(&g, &cost.r, &b_om_t, dt)
+            };
             for i in 0..NU {
                 for r in (i + 1)..NU {
                     let m = 0.5 * (huu[i][r] + huu[r][i]);
@@ -380,70 +317,47 @@ impl Riccati {
                 }
                 huu[i][i] += shift.u_diag[k][i];
             }
-            // H_uu = L L' (column-major L), M = L⁻¹H_ux (rows of length NX), K = −L'⁻¹M and
-            // P_k = H_xx − M'M = H_xx + H_ux'K.
-            let chol = cholesky(&huu).ok_or(FactorError { stage: k })?;
-            let mut m = hux_t;
-            for i in 0..NU {
-                for j in 0..i {
-                    let (done, rest) = m.split_at_mut(i);
-                    axpy(&mut rest[0], -chol.l[j][i], &done[j]);
+            // H_uu = L L' (column-major L). H_ux' = S + A'G and F = P A (needed for H_xx only,
+            // so not at stage 0) do not depend on the factor: they run between its columns.
+            let mut unit = 0;
+            let chol = cholesky(&huu, |_| {
+                for _ in 0..2 {
+                    // SAFETY: as above.
+                    unsafe {
+                        if unit < kernels::HUX_UNITS {
+                            kernels::hux_t_unit::<V>(&g, &cost.s, &a_om_t, dt, unit, &mut hut);
+                        } else if k > 0 && unit < kernels::HUX_UNITS + kernels::PA_UNITS {
+                            let u = unit - kernels::HUX_UNITS;
+                            kernels::pa_unit::<V>(&p, &dynamics.a_om, dt, u, &mut f);
+                        }
+                    }
+                    unit += 1;
                 }
-                let mi = &mut m[i];
-                for v in mi.iter_mut() {
-                    *v *= chol.inv_diag[i];
-                }
-            }
-            let mut kt = [[0.0; NX]; NU];
-            for i in (0..NU).rev() {
-                let mut row = m[i];
-                for v in row.iter_mut() {
-                    *v = -*v;
-                }
-                for j in (i + 1)..NU {
-                    axpy(&mut row, -chol.l[i][j], &kt[j]);
-                }
-                for v in row.iter_mut() {
-                    *v *= chol.inv_diag[i];
-                }
-                kt[i] = row;
-            }
-            // v·0 is 0 iff v is finite; summed per column index (independent lanes, so the
-            // check vectorises instead of one serial chain of NU·NX adds).
-            let mut zero = [0.0; NX];
-            for row in &kt {
-                axpy(&mut zero, 0.0, row);
-            }
-            if zero.iter().any(|&z| z != 0.0) {
+            })
+            .ok_or(FactorError { stage: k })?;
+            const { assert!(2 * NU >= kernels::HUX_UNITS + kernels::PA_UNITS) };
+            // M = L⁻¹H_ux (rows of length NX), K = −L'⁻¹M and P_k = H_xx − M'M = H_xx + H_ux'K.
+            // SAFETY: as above.
+            let finite = unsafe {
+                kernels::p_times_c::<V>(&p, &dynamics.c_om.data.0[0], &mut self.p_c[k].data.0[0]);
+                kernels::gain::<V>(&hut, &chol.l, &chol.inv_diag, &mut m, &mut self.gain[k])
+            };
+            if !finite {
                 return Err(FactorError { stage: k });
             }
-            let mut p_c = [0.0; NX];
-            for l in 0..N_OM {
-                axpy(&mut p_c, dynamics.c_om[l], &pc[IO + l]);
-            }
-            self.p_c[k] = StateVector::from(p_c);
             if k > 0 {
-                let pm = &mut p.data.0;
-                for c in 0..NX {
-                    match block_start(c) {
-                        0 => p_column::<0>(&mut pm[c], &hxx[c], &m, c),
-                        IV => p_column::<IV>(&mut pm[c], &hxx[c], &m, c),
-                        _ => p_column::<IO>(&mut pm[c], &hxx[c], &m, c),
-                    }
+                // SAFETY: as above.
+                unsafe {
+                    kernels::p_lower::<V>(&f, &cost.q, &a_om_t, &m, dt, &mut p);
+                    kernels::mirror_upper::<V>(&mut p);
                 }
-                // The rows above each column's block from the columns computed in full there.
-                for c in IV..NX {
-                    for r in 0..block_start(c) {
-                        pm[c][r] = pm[r][c];
-                    }
-                }
+                let pm = &mut p.0;
                 for i in 0..NX {
                     pm[i][i] += shift.x_diag[k][i];
                 }
                 // Symmetric terms: P stays exactly symmetric.
-                add_brake_rows(&mut p, &qp.state[k].brake, &shift.brake_weight[k]);
+                add_brake_rows(pm, &qp.state[k].brake, &shift.brake_weight[k]);
             }
-            self.gain[k] = GainMatrix::from_fn(|i, c| kt[i][c]);
             self.chol[k] = chol;
         }
         Ok(())
@@ -560,10 +474,11 @@ mod tests {
 
     #[test]
     fn the_factorisation_flop_count_matches_the_hand_count() {
-        // By hand from the loops at NX = 22, NU = 8, N_OM = 6 (block rows 8·22 + 8·14 + 6·6 =
-        // 324): F 5808 + 352, G 8·22·15 = 2640, H_xx 3888 + 448, H_ux 22·128 = 2816, H_uu
-        // 1024 + 56 + 8, Cholesky 196, M and K 2·1408 + 176, P c 264, P 5184 + 22.
-        assert_eq!(factor_flops_per_stage(), 25_698);
+        // By hand from the kernels at NX = 22, NU = 8, N_OM = 6 (block rows 8·22 + 8·14 + 6·6 =
+        // 324): F 5808 + 352, G 8·22·15 = 2640, H_uu 1024 + 56 + 8, H_ux' 8·(8 + 24 + 264) =
+        // 2368, Cholesky 196, H_xx 3888 + 448, M and K 22·2·(56 + 8) = 2816, P c 264,
+        // P 5184 + 22.
+        assert_eq!(factor_flops_per_stage(), 25_074);
     }
 
     #[test]

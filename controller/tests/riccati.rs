@@ -39,3 +39,146 @@ fn riccati_solves_unconstrained_lq_exactly() {
         assert!((sol.x[k + 1] - (a * x + b * u + c)).amax() < 1e-12);
     }
 }
+
+/// The minimiser of the dynamics-constrained LQ problem behind `qp` with the Hessian shifts
+/// and extra linear terms of a Riccati solve, from its dense KKT system (nalgebra LU): the
+/// variables z = [u_0, x_1, u_1, x_2, …, u_{N−1}, x_N] and the multipliers of
+/// x_{k+1} − A_k x_k − B_k u_k = c_k. Returns (x, u) with x_0 = qp.x0.
+fn dense_kkt_minimiser(
+    qp: &controller::qp::StageQp,
+    shift: &HessianShift,
+    lin_x: &[StateVector],
+    lin_u: &[InputVector],
+) -> (Vec<StateVector>, Vec<InputVector>) {
+    use nalgebra::{DMatrix, DVector};
+    let n = qp.stages();
+    let blk = NU + NX;
+    let (nz, nc) = (n * blk, n * NX);
+    let iu = |k: usize| k * blk;
+    let ix = |k: usize| (k - 1) * blk + NU; // x_k, k ≥ 1
+    let mut kkt = DMatrix::<f64>::zeros(nz + nc, nz + nc);
+    let mut rhs = DVector::<f64>::zeros(nz + nc);
+    // Q̃_k: the QP's Q_k (terminal Q_N at k = N) + diag(x shift) + Σ_j w_j g_j g_j'.
+    let q_shifted = |k: usize| {
+        let mut q = if k == n { qp.terminal_q } else { qp.cost[k].q };
+        for i in 0..NX {
+            q[(i, i)] += shift.x_diag[k][i];
+        }
+        for (row, &w) in qp.state[k].brake.iter().zip(shift.brake_weight[k].iter()) {
+            let mut g = StateVector::zeros();
+            g[row.axis] = row.coef_q;
+            g[IV + row.axis] = row.coef_v;
+            q += w * g * g.transpose();
+        }
+        q
+    };
+    for k in 0..n {
+        let c = &qp.cost[k];
+        let mut r = c.r;
+        for i in 0..NU {
+            r[(i, i)] += shift.u_diag[k][i];
+        }
+        kkt.view_mut((iu(k), iu(k)), (NU, NU)).copy_from(&r);
+        let mut gu = c.rv + lin_u[k];
+        if k == 0 {
+            gu += c.s.transpose() * qp.x0;
+        } else {
+            kkt.view_mut((ix(k), ix(k)), (NX, NX))
+                .copy_from(&q_shifted(k));
+            kkt.view_mut((ix(k), iu(k)), (NX, NU)).copy_from(&c.s);
+            kkt.view_mut((iu(k), ix(k)), (NU, NX))
+                .copy_from(&c.s.transpose());
+            rhs.rows_mut(ix(k), NX).copy_from(&-(c.qv + lin_x[k]));
+        }
+        rhs.rows_mut(iu(k), NU).copy_from(&-gu);
+    }
+    kkt.view_mut((ix(n), ix(n)), (NX, NX))
+        .copy_from(&q_shifted(n));
+    rhs.rows_mut(ix(n), NX)
+        .copy_from(&-(qp.terminal_qv + lin_x[n]));
+    for k in 0..n {
+        let d = &qp.dynamics[k];
+        let (a, b) = (d.a_dense(), d.b_dense());
+        let row = nz + k * NX;
+        let mut con = DMatrix::<f64>::zeros(NX, nz);
+        con.view_mut((0, ix(k + 1)), (NX, NX))
+            .copy_from(&StateMatrix::identity());
+        con.view_mut((0, iu(k)), (NX, NU)).copy_from(&-b);
+        let mut b_k = d.c_dense();
+        if k == 0 {
+            b_k += a * qp.x0;
+        } else {
+            con.view_mut((0, ix(k)), (NX, NX)).copy_from(&-a);
+        }
+        kkt.view_mut((row, 0), (NX, nz)).copy_from(&con);
+        kkt.view_mut((0, row), (nz, NX)).copy_from(&con.transpose());
+        rhs.rows_mut(row, NX).copy_from(&b_k);
+    }
+    let z = kkt.lu().solve(&rhs).expect("the KKT matrix is regular");
+    let mut x = vec![qp.x0; n + 1];
+    let mut u = vec![InputVector::zeros(); n];
+    for k in 0..n {
+        u[k] = InputVector::from_fn(|i, _| z[iu(k) + i]);
+        x[k + 1] = StateVector::from_fn(|i, _| z[ix(k + 1) + i]);
+    }
+    (x, u)
+}
+
+#[test]
+fn factor_and_solve_match_the_dense_kkt_solution_with_shifts_and_brake_rows() {
+    use rand::rngs::StdRng;
+    use rand::{RngExt, SeedableRng};
+    let config = common::config_with_horizon(6);
+    let qp = common::random_qp(&config, 5, 2.0);
+    let n = qp.stages();
+    let mut rng = StdRng::seed_from_u64(17);
+    let mut shift = HessianShift::zeros(n);
+    for k in 0..=n {
+        shift.x_diag[k] = StateVector::from_fn(|_, _| rng.random::<f64>());
+        // A handful of weighted braking rows per state (rows with nonzero coefficients).
+        for j in 0..NB {
+            let row = &qp.state[k].brake[j];
+            if (row.coef_q != 0.0 || row.coef_v != 0.0) && rng.random::<f64>() < 0.1 {
+                shift.brake_weight[k][j] = 10.0 * rng.random::<f64>();
+            }
+        }
+    }
+    let weighted = shift
+        .brake_weight
+        .iter()
+        .flat_map(|w| w.iter())
+        .filter(|w| **w != 0.0);
+    assert!(
+        weighted.count() >= 5,
+        "the test must exercise the braking rows"
+    );
+    for k in 0..n {
+        shift.u_diag[k] = InputVector::from_fn(|_, _| rng.random::<f64>());
+    }
+    let lin_x: Vec<_> = (0..=n)
+        .map(|_| StateVector::from_fn(|_, _| rng.random::<f64>() - 0.5))
+        .collect();
+    let lin_u: Vec<_> = (0..n)
+        .map(|_| InputVector::from_fn(|_, _| rng.random::<f64>() - 0.5))
+        .collect();
+    let (xd, ud) = dense_kkt_minimiser(&qp, &shift, &lin_x, &lin_u);
+    let scale_x = xd.iter().map(|v| v.amax()).fold(0.0, f64::max);
+    let scale_u = ud.iter().map(|v| v.amax()).fold(0.0, f64::max);
+    assert!(scale_x > 1e-3 && scale_u > 1e-3);
+    let mut r = Riccati::new(n);
+    let mut x = vec![StateVector::zeros(); n + 1];
+    let mut u = vec![InputVector::zeros(); n];
+    for (path, portable) in [("dispatched", false), ("portable", true)] {
+        if portable {
+            r.factor_portable(&qp, &shift)
+        } else {
+            r.factor(&qp, &shift)
+        }
+        .expect("positive definite");
+        r.solve(&qp, &lin_x, &lin_u, &mut x, &mut u);
+        let ex = (0..=n).map(|k| (x[k] - xd[k]).amax()).fold(0.0, f64::max) / scale_x;
+        let eu = (0..n).map(|k| (u[k] - ud[k]).amax()).fold(0.0, f64::max) / scale_u;
+        println!("{path}: relative error x {ex:.2e}, u {eu:.2e}");
+        assert!(ex < 1e-12 && eu < 1e-12, "{path}: ex {ex:e} eu {eu:e}");
+    }
+}

@@ -1,0 +1,677 @@
+//! Fixed-size kernels of one stage of the Riccati factorisation ([`crate::riccati`]), written
+//! once over four-lane f64 vectors ([`Lanes`]): AVX2/FMA registers ([`Avx2`]) or plain arrays
+//! for the baseline target ([`Portable`], separate multiply and add).
+//!
+//! State columns are padded from NX = 22 to [`NP`] = 24 rows (rows NX.. are zero and stay
+//! zero: every kernel only combines padded columns linearly), so each one is [`NV`] = 6 whole
+//! vectors. Each kernel computes two output columns at a time with their 12 partial vectors
+//! held in registers while it streams the shared input columns once, so the inner loops are
+//! loads and FMAs with no stores. Dynamics structure as in [`crate::riccati`]: A = T + the OM
+//! rows a_om (T: q⁺ = q + dt q̇, q̇⁺ = q̇), B = [h I; dt I; b_om] with h = dt²/2.
+
+// Index loops mirror the matrix formulas; the lane loops have constant bounds and unroll.
+#![allow(clippy::needless_range_loop)]
+
+use nalgebra::SMatrix;
+
+use crate::dims::*;
+
+/// Rows of a padded state column (NX rounded up to whole vectors).
+pub(crate) const NP: usize = 24;
+/// Vectors per padded state column.
+pub(crate) const NV: usize = NP / 4;
+/// Vectors per input column (NU = 8).
+const NUV: usize = NU / 4;
+
+const _: () = assert!(
+    NP >= NX
+        && NP.is_multiple_of(4)
+        && NU.is_multiple_of(4)
+        && IV.is_multiple_of(4)
+        && IO.is_multiple_of(4)
+);
+
+/// `C` column-major columns of [`NP`] rows, 32-byte aligned (every column is, 192 bytes each).
+#[derive(Clone, Copy)]
+#[repr(C, align(32))]
+pub(crate) struct Cols<const C: usize>(pub [[f64; NP]; C]);
+
+impl<const C: usize> Cols<C> {
+    pub const ZERO: Self = Self([[0.0; NP]; C]);
+}
+
+/// `C` aligned columns of NU rows.
+#[derive(Clone, Copy)]
+#[repr(C, align(32))]
+pub(crate) struct InputCols<const C: usize>(pub [[f64; NU]; C]);
+
+impl<const C: usize> InputCols<C> {
+    pub const ZERO: Self = Self([[0.0; NU]; C]);
+}
+
+/// Four f64 lanes. All functions are `unsafe`: pointers must be valid for the lanes they touch
+/// (`load`/`store`: four, 32-byte aligned; `loadu`/`storeu`: four; `load2`/`store2`: two),
+/// and [`Avx2`]'s need a CPU with AVX2 and FMA.
+pub(crate) trait Lanes: Copy {
+    unsafe fn zero() -> Self;
+    unsafe fn splat(a: f64) -> Self;
+    unsafe fn load(p: *const f64) -> Self;
+    unsafe fn loadu(p: *const f64) -> Self;
+    /// Lanes 0 and 1 from `p`, lanes 2 and 3 zero.
+    unsafe fn load2(p: *const f64) -> Self;
+    unsafe fn store(self, p: *mut f64);
+    unsafe fn storeu(self, p: *mut f64);
+    /// Lanes 0 and 1 to `p`.
+    unsafe fn store2(self, p: *mut f64);
+    unsafe fn add(self, b: Self) -> Self;
+    unsafe fn mul(self, b: Self) -> Self;
+    /// self·b + c.
+    unsafe fn mul_add(self, b: Self, c: Self) -> Self;
+    /// c − self·b.
+    unsafe fn neg_mul_add(self, b: Self, c: Self) -> Self;
+    /// The 4×4 transpose of the rows `r` (lane j of result i is lane i of `r[j]`).
+    unsafe fn transpose(r: [Self; 4]) -> [Self; 4];
+    /// Hint that the cache line at `p` is read soon (may do nothing).
+    unsafe fn prefetch(p: *const u8);
+}
+
+/// Baseline-target lanes: four f64 with separate multiply and add.
+#[derive(Clone, Copy)]
+pub(crate) struct Portable([f64; 4]);
+
+impl Lanes for Portable {
+    #[inline(always)]
+    unsafe fn zero() -> Self {
+        Self([0.0; 4])
+    }
+    #[inline(always)]
+    unsafe fn splat(a: f64) -> Self {
+        Self([a; 4])
+    }
+    #[inline(always)]
+    unsafe fn load(p: *const f64) -> Self {
+        Self(unsafe { *(p as *const [f64; 4]) })
+    }
+    #[inline(always)]
+    unsafe fn loadu(p: *const f64) -> Self {
+        Self(unsafe { (p as *const [f64; 4]).read_unaligned() })
+    }
+    #[inline(always)]
+    unsafe fn load2(p: *const f64) -> Self {
+        unsafe { Self([*p, *p.add(1), 0.0, 0.0]) }
+    }
+    #[inline(always)]
+    unsafe fn store(self, p: *mut f64) {
+        unsafe { *(p as *mut [f64; 4]) = self.0 }
+    }
+    #[inline(always)]
+    unsafe fn storeu(self, p: *mut f64) {
+        unsafe { (p as *mut [f64; 4]).write_unaligned(self.0) }
+    }
+    #[inline(always)]
+    unsafe fn store2(self, p: *mut f64) {
+        unsafe {
+            *p = self.0[0];
+            *p.add(1) = self.0[1];
+        }
+    }
+    #[inline(always)]
+    unsafe fn add(self, b: Self) -> Self {
+        Self(std::array::from_fn(|i| self.0[i] + b.0[i]))
+    }
+    #[inline(always)]
+    unsafe fn mul(self, b: Self) -> Self {
+        Self(std::array::from_fn(|i| self.0[i] * b.0[i]))
+    }
+    #[inline(always)]
+    unsafe fn mul_add(self, b: Self, c: Self) -> Self {
+        Self(std::array::from_fn(|i| self.0[i] * b.0[i] + c.0[i]))
+    }
+    #[inline(always)]
+    unsafe fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        Self(std::array::from_fn(|i| c.0[i] - self.0[i] * b.0[i]))
+    }
+    #[inline(always)]
+    unsafe fn transpose(r: [Self; 4]) -> [Self; 4] {
+        std::array::from_fn(|i| Self(std::array::from_fn(|j| r[j].0[i])))
+    }
+    #[inline(always)]
+    unsafe fn prefetch(_p: *const u8) {}
+}
+
+#[cfg(target_arch = "x86_64")]
+pub(crate) use avx2::Avx2;
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::Lanes;
+    use std::arch::x86_64::*;
+
+    /// AVX2/FMA lanes: one ymm register.
+    #[derive(Clone, Copy)]
+    pub(crate) struct Avx2(__m256d);
+
+    impl Lanes for Avx2 {
+        #[inline]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn zero() -> Self {
+            Self(_mm256_setzero_pd())
+        }
+        #[inline]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn splat(a: f64) -> Self {
+            Self(_mm256_set1_pd(a))
+        }
+        #[inline]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn load(p: *const f64) -> Self {
+            Self(unsafe { _mm256_load_pd(p) })
+        }
+        #[inline]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn loadu(p: *const f64) -> Self {
+            Self(unsafe { _mm256_loadu_pd(p) })
+        }
+        #[inline]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn load2(p: *const f64) -> Self {
+            Self(_mm256_zextpd128_pd256(unsafe { _mm_loadu_pd(p) }))
+        }
+        #[inline]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn store(self, p: *mut f64) {
+            unsafe { _mm256_store_pd(p, self.0) }
+        }
+        #[inline]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn storeu(self, p: *mut f64) {
+            unsafe { _mm256_storeu_pd(p, self.0) }
+        }
+        #[inline]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn store2(self, p: *mut f64) {
+            unsafe { _mm_storeu_pd(p, _mm256_castpd256_pd128(self.0)) }
+        }
+        #[inline]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn add(self, b: Self) -> Self {
+            Self(_mm256_add_pd(self.0, b.0))
+        }
+        #[inline]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn mul(self, b: Self) -> Self {
+            Self(_mm256_mul_pd(self.0, b.0))
+        }
+        #[inline]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn mul_add(self, b: Self, c: Self) -> Self {
+            Self(_mm256_fmadd_pd(self.0, b.0, c.0))
+        }
+        #[inline]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn neg_mul_add(self, b: Self, c: Self) -> Self {
+            Self(_mm256_fnmadd_pd(self.0, b.0, c.0))
+        }
+        #[inline]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn transpose(r: [Self; 4]) -> [Self; 4] {
+            let t0 = _mm256_unpacklo_pd(r[0].0, r[1].0);
+            let t1 = _mm256_unpackhi_pd(r[0].0, r[1].0);
+            let t2 = _mm256_unpacklo_pd(r[2].0, r[3].0);
+            let t3 = _mm256_unpackhi_pd(r[2].0, r[3].0);
+            [
+                Self(_mm256_permute2f128_pd::<0x20>(t0, t2)),
+                Self(_mm256_permute2f128_pd::<0x20>(t1, t3)),
+                Self(_mm256_permute2f128_pd::<0x31>(t0, t2)),
+                Self(_mm256_permute2f128_pd::<0x31>(t1, t3)),
+            ]
+        }
+        #[inline]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn prefetch(p: *const u8) {
+            _mm_prefetch::<_MM_HINT_T0>(p as *const i8)
+        }
+    }
+}
+
+/// Pointer to vector `v` (rows 4v..4v+4) of a column.
+#[inline(always)]
+fn at(col: &[f64; NP], v: usize) -> *const f64 {
+    col[4 * v..].as_ptr()
+}
+
+#[inline(always)]
+fn at_mut(col: &mut [f64; NP], v: usize) -> *mut f64 {
+    col[4 * v..].as_mut_ptr()
+}
+
+/// Vector `v` of a 22-row column of an nalgebra matrix (`col`: its first entry), the rows past
+/// NX zero.
+#[inline(always)]
+unsafe fn load_state<V: Lanes>(col: *const f64, v: usize) -> V {
+    unsafe {
+        if 4 * v + 4 <= NX {
+            V::loadu(col.add(4 * v))
+        } else {
+            V::load2(col.add(4 * v))
+        }
+    }
+}
+
+/// Stores vector `v` of a padded column into a 22-row nalgebra column (rows past NX dropped).
+#[inline(always)]
+unsafe fn store_state<V: Lanes>(x: V, col: *mut f64, v: usize) {
+    unsafe {
+        if 4 * v + 4 <= NX {
+            x.storeu(col.add(4 * v))
+        } else {
+            x.store2(col.add(4 * v))
+        }
+    }
+}
+
+/// The OM rows of A as padded columns (`out[l]` = a_om[l, :]') and of B (`bt[l]` = b_om[l, :]').
+#[inline(always)]
+pub(crate) fn transpose_om(
+    a_om: &SMatrix<f64, N_OM, NX>,
+    b_om: &SMatrix<f64, N_OM, NU>,
+    at: &mut Cols<N_OM>,
+    bt: &mut InputCols<N_OM>,
+) {
+    let a = &a_om.data.0;
+    for j in 0..NX {
+        for l in 0..N_OM {
+            at.0[l][j] = a[j][l];
+        }
+    }
+    let b = &b_om.data.0;
+    for i in 0..NU {
+        for l in 0..N_OM {
+            bt.0[l][i] = b[i][l];
+        }
+    }
+}
+
+/// Columns j, j + 1 of F = P A (`KIND`: 0 for position columns, T[:, j] = e_j; 1 for velocity
+/// columns, T[:, j] = e_j + dt e_{j−IV}; 2 for OM columns, no T part).
+#[inline(always)]
+unsafe fn pa_pair<V: Lanes, const KIND: u8>(
+    p: &Cols<NX>,
+    a_om: &SMatrix<f64, N_OM, NX>,
+    dt: V,
+    j: usize,
+    f: &mut Cols<NX>,
+) {
+    unsafe {
+        let mut x0 = [V::zero(); NV];
+        let mut x1 = [V::zero(); NV];
+        for v in 0..NV {
+            match KIND {
+                0 => {
+                    x0[v] = V::load(at(&p.0[j], v));
+                    x1[v] = V::load(at(&p.0[j + 1], v));
+                }
+                1 => {
+                    x0[v] = dt.mul_add(V::load(at(&p.0[j - IV], v)), V::load(at(&p.0[j], v)));
+                    x1[v] = dt.mul_add(
+                        V::load(at(&p.0[j + 1 - IV], v)),
+                        V::load(at(&p.0[j + 1], v)),
+                    );
+                }
+                _ => {}
+            }
+        }
+        let a = &a_om.data.0;
+        for l in 0..N_OM {
+            let (s0, s1) = (V::splat(a[j][l]), V::splat(a[j + 1][l]));
+            let col = &p.0[IO + l];
+            for v in 0..NV {
+                let pv = V::load(at(col, v));
+                x0[v] = s0.mul_add(pv, x0[v]);
+                x1[v] = s1.mul_add(pv, x1[v]);
+            }
+        }
+        for v in 0..NV {
+            x0[v].store(at_mut(&mut f.0[j], v));
+            x1[v].store(at_mut(&mut f.0[j + 1], v));
+        }
+    }
+}
+
+/// Column pairs of F = P A, the work units of [`pa_unit`].
+pub(crate) const PA_UNITS: usize = NX / 2;
+
+/// Columns 2u, 2u + 1 of F = P A (P: the full symmetric P_{k+1}), u < [`PA_UNITS`].
+#[inline(always)]
+pub(crate) unsafe fn pa_unit<V: Lanes>(
+    p: &Cols<NX>,
+    a_om: &SMatrix<f64, N_OM, NX>,
+    dt: f64,
+    u: usize,
+    f: &mut Cols<NX>,
+) {
+    unsafe {
+        let (dt, j) = (V::splat(dt), 2 * u);
+        if j < IV {
+            pa_pair::<V, 0>(p, a_om, dt, j, f);
+        } else if j < IO {
+            pa_pair::<V, 1>(p, a_om, dt, j, f);
+        } else {
+            pa_pair::<V, 2>(p, a_om, dt, j, f);
+        }
+    }
+}
+
+/// G = P B: column i is h P[:, i] + dt P[:, IV + i] + Σ_l b_om[l, i] P[:, IO + l].
+#[inline(always)]
+pub(crate) unsafe fn pb<V: Lanes>(
+    p: &Cols<NX>,
+    b_om: &SMatrix<f64, N_OM, NU>,
+    dt: f64,
+    g: &mut Cols<NU>,
+) {
+    unsafe {
+        let (h, dt) = (V::splat(0.5 * dt * dt), V::splat(dt));
+        let b = &b_om.data.0;
+        for i in (0..NU).step_by(2) {
+            let mut x0 = [V::zero(); NV];
+            let mut x1 = [V::zero(); NV];
+            for v in 0..NV {
+                x0[v] = h.mul(V::load(at(&p.0[i], v)));
+                x0[v] = dt.mul_add(V::load(at(&p.0[IV + i], v)), x0[v]);
+                x1[v] = h.mul(V::load(at(&p.0[i + 1], v)));
+                x1[v] = dt.mul_add(V::load(at(&p.0[IV + i + 1], v)), x1[v]);
+            }
+            for l in 0..N_OM {
+                let (s0, s1) = (V::splat(b[i][l]), V::splat(b[i + 1][l]));
+                let col = &p.0[IO + l];
+                for v in 0..NV {
+                    let pv = V::load(at(col, v));
+                    x0[v] = s0.mul_add(pv, x0[v]);
+                    x1[v] = s1.mul_add(pv, x1[v]);
+                }
+            }
+            for v in 0..NV {
+                x0[v].store(at_mut(&mut g.0[i], v));
+                x1[v].store(at_mut(&mut g.0[i + 1], v));
+            }
+        }
+    }
+}
+
+/// H_uu = R + B'G (column i: R[:, i] + h G[0..NU, i] + dt G[IV.., i] + Σ_l G[IO + l, i] b_om[l, :]'),
+/// not yet symmetrised.
+#[inline(always)]
+pub(crate) unsafe fn huu<V: Lanes>(
+    g: &Cols<NU>,
+    r: &SMatrix<f64, NU, NU>,
+    bt: &InputCols<N_OM>,
+    dt: f64,
+) -> [[f64; NU]; NU] {
+    unsafe {
+        let (h, dt) = (V::splat(0.5 * dt * dt), V::splat(dt));
+        let mut out = [[0.0; NU]; NU];
+        for i in 0..NU {
+            let gi = &g.0[i];
+            let mut x = [V::zero(); NUV];
+            for v in 0..NUV {
+                x[v] = V::loadu(r.data.0[i][4 * v..].as_ptr());
+                x[v] = h.mul_add(V::load(at(gi, v)), x[v]);
+                x[v] = dt.mul_add(V::load(at(gi, IV / 4 + v)), x[v]);
+            }
+            for l in 0..N_OM {
+                let s = V::splat(gi[IO + l]);
+                for v in 0..NUV {
+                    x[v] = s.mul_add(V::load(bt.0[l][4 * v..].as_ptr()), x[v]);
+                }
+            }
+            for v in 0..NUV {
+                x[v].storeu(out[i][4 * v..].as_mut_ptr());
+            }
+        }
+        out
+    }
+}
+
+/// Adds T'w (rows 0..IV: w[r]; rows IV..IO: w[r] + dt w[r − IV]) to vector `v` of a column.
+#[inline(always)]
+unsafe fn add_tt<V: Lanes>(x: V, w: &[f64; NP], v: usize, dt: V) -> V {
+    unsafe {
+        if 4 * v < IV {
+            x.add(V::load(at(w, v)))
+        } else if 4 * v < IO {
+            dt.mul_add(V::load(at(w, v - IV / 4)), x.add(V::load(at(w, v))))
+        } else {
+            x
+        }
+    }
+}
+
+/// Column pairs of H_ux', the work units of [`hux_t_unit`].
+pub(crate) const HUX_UNITS: usize = NU / 2;
+
+/// Columns 2u, 2u + 1 (u < [`HUX_UNITS`]) of H_ux' = S + A'G, as the padded columns `hut[i]`
+/// (= row i of H_ux): column i is S[:, i] + T'G[:, i] + Σ_l G[IO + l, i] a_om[l, :]'.
+#[inline(always)]
+pub(crate) unsafe fn hux_t_unit<V: Lanes>(
+    g: &Cols<NU>,
+    s: &SMatrix<f64, NX, NU>,
+    at_om: &Cols<N_OM>,
+    dt: f64,
+    u: usize,
+    hut: &mut Cols<NU>,
+) {
+    unsafe {
+        let (dt, i) = (V::splat(dt), 2 * u);
+        let (g0, g1) = (&g.0[i], &g.0[i + 1]);
+        let mut x0 = [V::zero(); NV];
+        let mut x1 = [V::zero(); NV];
+        for v in 0..NV {
+            x0[v] = add_tt(load_state(s.data.0[i].as_ptr(), v), g0, v, dt);
+            x1[v] = add_tt(load_state(s.data.0[i + 1].as_ptr(), v), g1, v, dt);
+        }
+        for l in 0..N_OM {
+            let (s0, s1) = (V::splat(g0[IO + l]), V::splat(g1[IO + l]));
+            let col = &at_om.0[l];
+            for v in 0..NV {
+                let av = V::load(at(col, v));
+                x0[v] = s0.mul_add(av, x0[v]);
+                x1[v] = s1.mul_add(av, x1[v]);
+            }
+        }
+        for v in 0..NV {
+            x0[v].store(at_mut(&mut hut.0[i], v));
+            x1[v].store(at_mut(&mut hut.0[i + 1], v));
+        }
+    }
+}
+
+/// With H_uu = L L' (`l[c][r]` = L_rc, `inv_diag[i]` = 1/L_ii): the rows of M = L⁻¹H_ux into
+/// `m` and K = −L'⁻¹M = −H_uu⁻¹H_ux into the column-major NU×NX `gain`, four columns of H_ux at
+/// a time. Both triangular solves are column-oriented with L's columns pre-divided by their
+/// diagonal, so the serial chain of each is NU − 1 multiply-adds (the scalings by 1/L_jj are
+/// off it). Returns whether every entry of K is finite.
+#[inline(always)]
+pub(crate) unsafe fn gain<V: Lanes>(
+    hut: &Cols<NU>,
+    l: &[[f64; NU]; NU],
+    inv_diag: &[f64; NU],
+    m: &mut Cols<NU>,
+    gain: &mut SMatrix<f64, NU, NX>,
+) -> bool {
+    // fwd[j][i] = L_ij / L_jj (i > j), bwd[i][j] = L_ji / L_jj (j > i).
+    let fwd: [[f64; NU]; NU] = std::array::from_fn(|j| l[j].map(|x| x * inv_diag[j]));
+    let bwd: [[f64; NU]; NU] =
+        std::array::from_fn(|i| std::array::from_fn(|j| l[i][j] * inv_diag[j]));
+    unsafe {
+        let out = gain.as_mut_slice().as_mut_ptr();
+        // z·0 is 0 iff z is finite; summed per lane (the padding rows are finite zeros).
+        let mut check = V::zero();
+        let zero = V::zero();
+        for v in 0..NV {
+            // Forward: t ← L⁻¹t, column j of L at a time.
+            let mut t = [V::zero(); NU];
+            for i in 0..NU {
+                t[i] = V::load(at(&hut.0[i], v));
+            }
+            for j in 0..NU {
+                let tj = t[j];
+                for i in (j + 1)..NU {
+                    t[i] = V::splat(fwd[j][i]).neg_mul_add(tj, t[i]);
+                }
+                t[j] = tj.mul(V::splat(inv_diag[j]));
+                t[j].store(at_mut(&mut m.0[j], v));
+            }
+            // Backward: t ← −L'⁻¹t, row j of L' (column j of L) at a time from the last.
+            for j in (0..NU).rev() {
+                let tj = t[j];
+                for i in 0..j {
+                    t[i] = V::splat(bwd[i][j]).neg_mul_add(tj, t[i]);
+                }
+                t[j] = tj.mul(V::splat(-inv_diag[j]));
+                check = zero.mul_add(t[j], check);
+            }
+            let lo = V::transpose([t[0], t[1], t[2], t[3]]);
+            let hi = V::transpose([t[4], t[5], t[6], t[7]]);
+            let cols = (NX - 4 * v).min(4);
+            for c in 0..cols {
+                let col = 4 * v + c;
+                lo[c].storeu(out.add(col * NU));
+                hi[c].storeu(out.add(col * NU + 4));
+            }
+        }
+        let mut lanes = [0.0; 4];
+        check.storeu(lanes.as_mut_ptr());
+        lanes == [0.0; 4]
+    }
+}
+
+/// Rows from vector `VS` on of columns c, c + 1 of P = H_xx − M'M with H_xx = Q + A'F
+/// (column c: Q[:, c] + T'F[:, c] + Σ_l F[IO + l, c] a_om[l, :]' − Σ_i M[i, c] M[i, :]').
+#[inline(always)]
+unsafe fn p_pair<V: Lanes, const VS: usize>(
+    f: &Cols<NX>,
+    q: &SMatrix<f64, NX, NX>,
+    at_om: &Cols<N_OM>,
+    m: &Cols<NU>,
+    dt: V,
+    c: usize,
+    p: &mut Cols<NX>,
+) {
+    unsafe {
+        let (f0, f1) = (&f.0[c], &f.0[c + 1]);
+        let mut x0 = [V::zero(); NV];
+        let mut x1 = [V::zero(); NV];
+        for v in VS..NV {
+            x0[v] = add_tt(load_state(q.data.0[c].as_ptr(), v), f0, v, dt);
+            x1[v] = add_tt(load_state(q.data.0[c + 1].as_ptr(), v), f1, v, dt);
+        }
+        for l in 0..N_OM {
+            let (s0, s1) = (V::splat(f0[IO + l]), V::splat(f1[IO + l]));
+            let col = &at_om.0[l];
+            for v in VS..NV {
+                let av = V::load(at(col, v));
+                x0[v] = s0.mul_add(av, x0[v]);
+                x1[v] = s1.mul_add(av, x1[v]);
+            }
+        }
+        for i in 0..NU {
+            let mi = &m.0[i];
+            let (s0, s1) = (V::splat(mi[c]), V::splat(mi[c + 1]));
+            for v in VS..NV {
+                let mv = V::load(at(mi, v));
+                x0[v] = s0.neg_mul_add(mv, x0[v]);
+                x1[v] = s1.neg_mul_add(mv, x1[v]);
+            }
+        }
+        for v in VS..NV {
+            x0[v].store(at_mut(&mut p.0[c], v));
+            x1[v].store(at_mut(&mut p.0[c + 1], v));
+        }
+    }
+}
+
+/// P = Q + A'F − M'M on and below the block diagonal (column c from the first row of its
+/// block: q, q̇ or OM states); the rows above are left for [`mirror_upper`].
+#[inline(always)]
+pub(crate) unsafe fn p_lower<V: Lanes>(
+    f: &Cols<NX>,
+    q: &SMatrix<f64, NX, NX>,
+    at_om: &Cols<N_OM>,
+    m: &Cols<NU>,
+    dt: f64,
+    p: &mut Cols<NX>,
+) {
+    unsafe {
+        let dt = V::splat(dt);
+        for c in (0..IV).step_by(2) {
+            p_pair::<V, 0>(f, q, at_om, m, dt, c, p);
+        }
+        for c in (IV..IO).step_by(2) {
+            p_pair::<V, { IV / 4 }>(f, q, at_om, m, dt, c, p);
+        }
+        for c in (IO..NX).step_by(2) {
+            p_pair::<V, { IO / 4 }>(f, q, at_om, m, dt, c, p);
+        }
+    }
+}
+
+/// Rows r (4rv..4rv + 4) of the columns 4cv..4cv + 4 of the symmetric `p`, transposed into
+/// rows 4cv.. of the columns 4rv.. (those below NX).
+#[inline(always)]
+unsafe fn mirror_tile<V: Lanes>(p: &mut Cols<NX>, rv: usize, cv: usize) {
+    unsafe {
+        let src = std::array::from_fn(|t| V::load(at(&p.0[4 * cv + t], rv)));
+        let dst = V::transpose(src);
+        for t in 0..(NX - 4 * rv).min(4) {
+            dst[t].store(at_mut(&mut p.0[4 * rv + t], cv));
+        }
+    }
+}
+
+/// The rows above each column's block (left out by [`p_lower`]) from the columns computed in
+/// full there: P stays exactly symmetric.
+#[inline(always)]
+pub(crate) unsafe fn mirror_upper<V: Lanes>(p: &mut Cols<NX>) {
+    unsafe {
+        for rv in IV / 4..NV {
+            for cv in 0..IV / 4 {
+                mirror_tile::<V>(p, rv, cv);
+            }
+        }
+        for rv in IO / 4..NV {
+            for cv in IV / 4..IO / 4 {
+                mirror_tile::<V>(p, rv, cv);
+            }
+        }
+    }
+}
+
+/// P c for the OM affine term c (only the OM rows of c_k are nonzero): Σ_l c_om[l] P[:, IO + l],
+/// into the 22-row `out`.
+#[inline(always)]
+pub(crate) unsafe fn p_times_c<V: Lanes>(p: &Cols<NX>, c_om: &[f64; N_OM], out: &mut [f64; NX]) {
+    unsafe {
+        let mut x = [V::zero(); NV];
+        for l in 0..N_OM {
+            let s = V::splat(c_om[l]);
+            for v in 0..NV {
+                x[v] = s.mul_add(V::load(at(&p.0[IO + l], v)), x[v]);
+            }
+        }
+        for v in 0..NV {
+            store_state(x[v], out.as_mut_ptr(), v);
+        }
+    }
+}
+
+/// Prefetches the `bytes` bytes from `p` (one hint per 64-byte cache line).
+#[inline(always)]
+pub(crate) unsafe fn prefetch<V: Lanes, T>(p: *const T, bytes: usize) {
+    unsafe {
+        let p = p as *const u8;
+        for off in (0..bytes).step_by(64) {
+            V::prefetch(p.add(off));
+        }
+    }
+}
