@@ -15,7 +15,7 @@ use nalgebra::SVector;
 
 use crate::dims::*;
 use crate::mat_vec;
-use crate::qp::{BrakeRow, StageCost, StageDynamics, StageQp};
+use crate::qp::{BrakeRow, StageQp};
 use crate::riccati_kernels::{self as kernels, Cols, InputCols, Lanes};
 
 /// Per-stage Hessian shifts added to the QP's own Hessian before factorising.
@@ -96,9 +96,10 @@ fn cholesky(a: &[[f64; NU]; NU], mut between: impl FnMut(usize)) -> Option<Input
         if !(d > 0.0 && d.is_finite()) {
             return None;
         }
+        // 1/√d = √d·(1/d): the square root and the division run side by side.
         let ljj = d.sqrt();
         f.l[j][j] = ljj;
-        f.inv_diag[j] = 1.0 / ljj;
+        f.inv_diag[j] = ljj * (1.0 / d);
         for i in (j + 1)..NU {
             let mut v = a[j][i];
             for k in 0..j {
@@ -128,7 +129,9 @@ fn cholesky(a: &[[f64; NU]; NU], mut between: impl FnMut(usize)) -> Option<Input
 /// - H_xx = Q + A'F from each column's block start: N_OM axpys of NX − start rows, plus the
 ///   double-integrator sums (one add on each position row and a multiply-add and an add on each
 ///   velocity row that lie at or below the block start);
-/// - M = L⁻¹H_ux and K = −L'⁻¹M: per column of H_ux two triangular solves of NU(NU − 1)/2
+/// - X = L⁻¹ row by row (row i: Σ_{k<i} (k + 1) multiply-adds on the nonzero lanes of the
+///   rows above, then i + 1 multiplies);
+/// - M = X H_ux and K = −X'M: per column of H_ux two triangular products of NU(NU − 1)/2
 ///   multiply-adds and NU multiplies;
 /// - P's affine term P_{k+1}c_om: N_OM axpys of NX;
 /// - P = H_xx − M'M from each column's block start: NU axpys of NX − start rows, plus the
@@ -136,7 +139,7 @@ fn cholesky(a: &[[f64; NU]; NU], mut between: impl FnMut(usize)) -> Option<Input
 ///
 /// The finiteness check, the transposes and mirroring copies and the brake-row terms (at most
 /// 4 entries per braking row with a weight) are not counted. Stage 0 skips H_xx and P, so N
-/// times this count over-counts a factorisation by (4336 + 5206)/(N·25 074), 0.09 % at N = 409.
+/// times this count over-counts a factorisation by (4336 + 5206)/(N·25 278), 0.09 % at N = 409.
 pub const fn factor_flops_per_stage() -> usize {
     let axpy = 2;
     // Rows from each column's block start, summed over the NX columns.
@@ -154,10 +157,16 @@ pub const fn factor_flops_per_stage() -> usize {
     // Position-block columns see both double-integrator row groups, velocity-block columns
     // only the velocity rows, OM columns neither.
     let hxx = N_OM * block_rows * axpy + IV * (N_AXES + 3 * N_AXES) + (IO - IV) * 3 * N_AXES;
+    let mut l_inv = 0;
+    let mut i = 0;
+    while i < NU {
+        l_inv += i * (i + 1) / 2 * axpy + i + 1;
+        i += 1;
+    }
     let m_and_k = NX * 2 * (NU * (NU - 1) / 2 * axpy + NU);
     let p_c = N_OM * NX * axpy;
     let p = NU * block_rows * axpy + NX;
-    f + g + huu + hux + chol + hxx + m_and_k + p_c + p
+    f + g + huu + hux + chol + hxx + l_inv + m_and_k + p_c + p
 }
 
 /// Factorisation storage, allocated once for `n` stages.
@@ -185,12 +194,9 @@ fn add_brake_rows<const R: usize>(
     rows: &[BrakeRow; NB],
     w: &SVector<f64, NB>,
 ) {
-    // Most states have no weighted row: one branch-free pass finds out.
-    let mut any = false;
-    for &wj in w.iter() {
-        any |= wj != 0.0;
-    }
-    if !any {
+    // Most states have no weighted row: one branch-free pass over the bits finds out (−0.0
+    // passes it and is skipped below).
+    if w.data.0[0].iter().fold(0, |bits, wj| bits | wj.to_bits()) == 0 {
         return;
     }
     for (j, row) in rows.iter().enumerate() {
@@ -284,21 +290,10 @@ impl Riccati {
         let mut g = Cols::<NU>::ZERO;
         let mut hut = Cols::<NU>::ZERO;
         let mut m = Cols::<NU>::ZERO;
+        let mut l_inv = InputCols::<NU>::ZERO;
         let mut a_om_t = Cols::<N_OM>::ZERO;
         let mut b_om_t = InputCols::<N_OM>::ZERO;
         for k in (0..n).rev() {
-            if k > 0 {
-                // The next stage's data (about 7 KB, not in L2 for the whole horizon) while
-                // this one computes.
-                // SAFETY: prefetching is only a hint, and the ranges lie inside the stage data.
-                unsafe {
-                    kernels::prefetch::<V, _>(&qp.cost[k - 1], std::mem::size_of::<StageCost>());
-                    kernels::prefetch::<V, _>(
-                        &qp.dynamics[k - 1],
-                        std::mem::size_of::<StageDynamics>(),
-                    );
-                }
-            }
             let dynamics = &qp.dynamics[k];
             let cost = &qp.cost[k];
             let dt = dynamics.dt;
@@ -336,11 +331,13 @@ impl Riccati {
             })
             .ok_or(FactorError { stage: k })?;
             const { assert!(2 * NU >= kernels::HUX_UNITS + kernels::PA_UNITS) };
-            // M = L⁻¹H_ux (rows of length NX), K = −L'⁻¹M and P_k = H_xx − M'M = H_xx + H_ux'K.
+            // X = L⁻¹, M = X H_ux (rows of length NX), K = −X'M = −H_uu⁻¹H_ux and
+            // P_k = H_xx − M'M = H_xx + H_ux'K.
             // SAFETY: as above.
             let finite = unsafe {
                 kernels::p_times_c::<V>(&p, &dynamics.c_om.data.0[0], &mut self.p_c[k].data.0[0]);
-                kernels::gain::<V>(&hut, &chol.l, &chol.inv_diag, &mut m, &mut self.gain[k])
+                kernels::inverse_factor::<V>(&chol.l, &chol.inv_diag, &mut l_inv);
+                kernels::gain::<V>(&hut, &l_inv, &mut m, &mut self.gain[k])
             };
             if !finite {
                 return Err(FactorError { stage: k });
@@ -476,9 +473,9 @@ mod tests {
     fn the_factorisation_flop_count_matches_the_hand_count() {
         // By hand from the kernels at NX = 22, NU = 8, N_OM = 6 (block rows 8·22 + 8·14 + 6·6 =
         // 324): F 5808 + 352, G 8·22·15 = 2640, H_uu 1024 + 56 + 8, H_ux' 8·(8 + 24 + 264) =
-        // 2368, Cholesky 196, H_xx 3888 + 448, M and K 22·2·(56 + 8) = 2816, P c 264,
-        // P 5184 + 22.
-        assert_eq!(factor_flops_per_stage(), 25_074);
+        // 2368, Cholesky 196, H_xx 3888 + 448, L⁻¹ 2·84 + 36 = 204, M and K 22·2·(56 + 8) =
+        // 2816, P c 264, P 5184 + 22.
+        assert_eq!(factor_flops_per_stage(), 25_278);
     }
 
     #[test]

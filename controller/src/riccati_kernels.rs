@@ -71,8 +71,6 @@ pub(crate) trait Lanes: Copy {
     unsafe fn neg_mul_add(self, b: Self, c: Self) -> Self;
     /// The 4×4 transpose of the rows `r` (lane j of result i is lane i of `r[j]`).
     unsafe fn transpose(r: [Self; 4]) -> [Self; 4];
-    /// Hint that the cache line at `p` is read soon (may do nothing).
-    unsafe fn prefetch(p: *const u8);
 }
 
 /// Baseline-target lanes: four f64 with separate multiply and add.
@@ -135,8 +133,6 @@ impl Lanes for Portable {
     unsafe fn transpose(r: [Self; 4]) -> [Self; 4] {
         std::array::from_fn(|i| Self(std::array::from_fn(|j| r[j].0[i])))
     }
-    #[inline(always)]
-    unsafe fn prefetch(_p: *const u8) {}
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -226,11 +222,6 @@ mod avx2 {
                 Self(_mm256_permute2f128_pd::<0x31>(t1, t3)),
             ]
         }
-        #[inline]
-        #[target_feature(enable = "avx2,fma")]
-        unsafe fn prefetch(p: *const u8) {
-            _mm_prefetch::<_MM_HINT_T0>(p as *const i8)
-        }
     }
 }
 
@@ -292,10 +283,14 @@ pub(crate) fn transpose_om(
     }
 }
 
-/// Columns j, j + 1 of F = P A (`KIND`: 0 for position columns, T[:, j] = e_j; 1 for velocity
-/// columns, T[:, j] = e_j + dt e_{j−IV}; 2 for OM columns, no T part).
+/// Columns per call of the column kernels: one column's six partial vectors stay in
+/// registers with room to spare (two columns' twelve made the compiler spill).
+const W: usize = 1;
+
+/// The `W` columns j.. of F = P A (`KIND`: 0 for position columns, T[:, j] = e_j; 1 for
+/// velocity columns, T[:, j] = e_j + dt e_{j−IV}; 2 for OM columns, no T part).
 #[inline(always)]
-unsafe fn pa_pair<V: Lanes, const KIND: u8>(
+unsafe fn pa_cols<V: Lanes, const KIND: u8>(
     p: &Cols<NX>,
     a_om: &SMatrix<f64, N_OM, NX>,
     dt: V,
@@ -303,37 +298,34 @@ unsafe fn pa_pair<V: Lanes, const KIND: u8>(
     f: &mut Cols<NX>,
 ) {
     unsafe {
-        let mut x0 = [V::zero(); NV];
-        let mut x1 = [V::zero(); NV];
-        for v in 0..NV {
-            match KIND {
-                0 => {
-                    x0[v] = V::load(at(&p.0[j], v));
-                    x1[v] = V::load(at(&p.0[j + 1], v));
+        let mut x = [[V::zero(); NV]; W];
+        for w in 0..W {
+            for v in 0..NV {
+                match KIND {
+                    0 => x[w][v] = V::load(at(&p.0[j + w], v)),
+                    1 => {
+                        let pv = V::load(at(&p.0[j + w], v));
+                        x[w][v] = dt.mul_add(V::load(at(&p.0[j + w - IV], v)), pv);
+                    }
+                    _ => {}
                 }
-                1 => {
-                    x0[v] = dt.mul_add(V::load(at(&p.0[j - IV], v)), V::load(at(&p.0[j], v)));
-                    x1[v] = dt.mul_add(
-                        V::load(at(&p.0[j + 1 - IV], v)),
-                        V::load(at(&p.0[j + 1], v)),
-                    );
-                }
-                _ => {}
             }
         }
         let a = &a_om.data.0;
         for l in 0..N_OM {
-            let (s0, s1) = (V::splat(a[j][l]), V::splat(a[j + 1][l]));
+            let s: [V; W] = std::array::from_fn(|w| V::splat(a[j + w][l]));
             let col = &p.0[IO + l];
             for v in 0..NV {
                 let pv = V::load(at(col, v));
-                x0[v] = s0.mul_add(pv, x0[v]);
-                x1[v] = s1.mul_add(pv, x1[v]);
+                for w in 0..W {
+                    x[w][v] = s[w].mul_add(pv, x[w][v]);
+                }
             }
         }
-        for v in 0..NV {
-            x0[v].store(at_mut(&mut f.0[j], v));
-            x1[v].store(at_mut(&mut f.0[j + 1], v));
+        for w in 0..W {
+            for v in 0..NV {
+                x[w][v].store(at_mut(&mut f.0[j + w], v));
+            }
         }
     }
 }
@@ -351,13 +343,15 @@ pub(crate) unsafe fn pa_unit<V: Lanes>(
     f: &mut Cols<NX>,
 ) {
     unsafe {
-        let (dt, j) = (V::splat(dt), 2 * u);
-        if j < IV {
-            pa_pair::<V, 0>(p, a_om, dt, j, f);
-        } else if j < IO {
-            pa_pair::<V, 1>(p, a_om, dt, j, f);
-        } else {
-            pa_pair::<V, 2>(p, a_om, dt, j, f);
+        let dt = V::splat(dt);
+        for j in (2 * u..2 * u + 2).step_by(W) {
+            if j < IV {
+                pa_cols::<V, 0>(p, a_om, dt, j, f);
+            } else if j < IO {
+                pa_cols::<V, 1>(p, a_om, dt, j, f);
+            } else {
+                pa_cols::<V, 2>(p, a_om, dt, j, f);
+            }
         }
     }
 }
@@ -373,27 +367,28 @@ pub(crate) unsafe fn pb<V: Lanes>(
     unsafe {
         let (h, dt) = (V::splat(0.5 * dt * dt), V::splat(dt));
         let b = &b_om.data.0;
-        for i in (0..NU).step_by(2) {
-            let mut x0 = [V::zero(); NV];
-            let mut x1 = [V::zero(); NV];
-            for v in 0..NV {
-                x0[v] = h.mul(V::load(at(&p.0[i], v)));
-                x0[v] = dt.mul_add(V::load(at(&p.0[IV + i], v)), x0[v]);
-                x1[v] = h.mul(V::load(at(&p.0[i + 1], v)));
-                x1[v] = dt.mul_add(V::load(at(&p.0[IV + i + 1], v)), x1[v]);
+        for i in (0..NU).step_by(W) {
+            let mut x = [[V::zero(); NV]; W];
+            for w in 0..W {
+                for v in 0..NV {
+                    x[w][v] = h.mul(V::load(at(&p.0[i + w], v)));
+                    x[w][v] = dt.mul_add(V::load(at(&p.0[IV + i + w], v)), x[w][v]);
+                }
             }
             for l in 0..N_OM {
-                let (s0, s1) = (V::splat(b[i][l]), V::splat(b[i + 1][l]));
+                let s: [V; W] = std::array::from_fn(|w| V::splat(b[i + w][l]));
                 let col = &p.0[IO + l];
                 for v in 0..NV {
                     let pv = V::load(at(col, v));
-                    x0[v] = s0.mul_add(pv, x0[v]);
-                    x1[v] = s1.mul_add(pv, x1[v]);
+                    for w in 0..W {
+                        x[w][v] = s[w].mul_add(pv, x[w][v]);
+                    }
                 }
             }
-            for v in 0..NV {
-                x0[v].store(at_mut(&mut g.0[i], v));
-                x1[v].store(at_mut(&mut g.0[i + 1], v));
+            for w in 0..W {
+                for v in 0..NV {
+                    x[w][v].store(at_mut(&mut g.0[i + w], v));
+                }
             }
         }
     }
@@ -462,74 +457,111 @@ pub(crate) unsafe fn hux_t_unit<V: Lanes>(
     hut: &mut Cols<NU>,
 ) {
     unsafe {
-        let (dt, i) = (V::splat(dt), 2 * u);
-        let (g0, g1) = (&g.0[i], &g.0[i + 1]);
-        let mut x0 = [V::zero(); NV];
-        let mut x1 = [V::zero(); NV];
-        for v in 0..NV {
-            x0[v] = add_tt(load_state(s.data.0[i].as_ptr(), v), g0, v, dt);
-            x1[v] = add_tt(load_state(s.data.0[i + 1].as_ptr(), v), g1, v, dt);
-        }
-        for l in 0..N_OM {
-            let (s0, s1) = (V::splat(g0[IO + l]), V::splat(g1[IO + l]));
-            let col = &at_om.0[l];
-            for v in 0..NV {
-                let av = V::load(at(col, v));
-                x0[v] = s0.mul_add(av, x0[v]);
-                x1[v] = s1.mul_add(av, x1[v]);
+        let dt = V::splat(dt);
+        for i in (2 * u..2 * u + 2).step_by(W) {
+            let mut x = [[V::zero(); NV]; W];
+            for w in 0..W {
+                for v in 0..NV {
+                    x[w][v] = add_tt(load_state(s.data.0[i + w].as_ptr(), v), &g.0[i + w], v, dt);
+                }
             }
-        }
-        for v in 0..NV {
-            x0[v].store(at_mut(&mut hut.0[i], v));
-            x1[v].store(at_mut(&mut hut.0[i + 1], v));
+            for l in 0..N_OM {
+                let c: [V; W] = std::array::from_fn(|w| V::splat(g.0[i + w][IO + l]));
+                let col = &at_om.0[l];
+                for v in 0..NV {
+                    let av = V::load(at(col, v));
+                    for w in 0..W {
+                        x[w][v] = c[w].mul_add(av, x[w][v]);
+                    }
+                }
+            }
+            for w in 0..W {
+                for v in 0..NV {
+                    x[w][v].store(at_mut(&mut hut.0[i + w], v));
+                }
+            }
         }
     }
 }
 
-/// With H_uu = L L' (`l[c][r]` = L_rc, `inv_diag[i]` = 1/L_ii): the rows of M = L⁻¹H_ux into
-/// `m` and K = −L'⁻¹M = −H_uu⁻¹H_ux into the column-major NU×NX `gain`, four columns of H_ux at
-/// a time. Both triangular solves are column-oriented with L's columns pre-divided by their
-/// diagonal, so the serial chain of each is NU − 1 multiply-adds (the scalings by 1/L_jj are
-/// off it). Returns whether every entry of K is finite.
+/// The NU×NU identity as rows (the right-hand sides of [`inverse_factor`]).
+const IDENTITY: InputCols<NU> = {
+    let mut e = InputCols::<NU>::ZERO;
+    let mut i = 0;
+    while i < NU {
+        e.0[i][i] = 1.0;
+        i += 1;
+    }
+    e
+};
+
+/// X = L⁻¹ for H_uu = L L' (`l[c][r]` = L_rc, `inv_diag[i]` = 1/L_ii), lower triangular, as
+/// rows (`x.0[i][j]` = X_ij): row i is (e_i − Σ_{k<i} L_ik X_k)/L_ii.
+#[inline(always)]
+pub(crate) unsafe fn inverse_factor<V: Lanes>(
+    l: &[[f64; NU]; NU],
+    inv_diag: &[f64; NU],
+    x: &mut InputCols<NU>,
+) {
+    unsafe {
+        for i in 0..NU {
+            let mut a = [V::zero(); NUV];
+            for v in 0..NUV {
+                a[v] = V::load(IDENTITY.0[i][4 * v..].as_ptr());
+            }
+            for k in 0..i {
+                let s = V::splat(l[k][i]);
+                for v in 0..NUV {
+                    a[v] = s.neg_mul_add(V::load(x.0[k][4 * v..].as_ptr()), a[v]);
+                }
+            }
+            let inv = V::splat(inv_diag[i]);
+            for v in 0..NUV {
+                a[v].mul(inv).store(x.0[i][4 * v..].as_mut_ptr());
+            }
+        }
+    }
+}
+
+/// With X = L⁻¹ ([`inverse_factor`]): the rows of M = X H_ux into `m` and K = −X'M =
+/// −H_uu⁻¹H_ux into the column-major NU×NX `gain`, four columns of H_ux at a time (each row
+/// of M and K a short independent sum, no serial chain across rows). Returns whether every
+/// entry of K is finite.
 #[inline(always)]
 pub(crate) unsafe fn gain<V: Lanes>(
     hut: &Cols<NU>,
-    l: &[[f64; NU]; NU],
-    inv_diag: &[f64; NU],
+    x: &InputCols<NU>,
     m: &mut Cols<NU>,
     gain: &mut SMatrix<f64, NU, NX>,
 ) -> bool {
-    // fwd[j][i] = L_ij / L_jj (i > j), bwd[i][j] = L_ji / L_jj (j > i).
-    let fwd: [[f64; NU]; NU] = std::array::from_fn(|j| l[j].map(|x| x * inv_diag[j]));
-    let bwd: [[f64; NU]; NU] =
-        std::array::from_fn(|i| std::array::from_fn(|j| l[i][j] * inv_diag[j]));
     unsafe {
         let out = gain.as_mut_slice().as_mut_ptr();
+        let x = &x.0;
         // z·0 is 0 iff z is finite; summed per lane (the padding rows are finite zeros).
         let mut check = V::zero();
         let zero = V::zero();
         for v in 0..NV {
-            // Forward: t ← L⁻¹t, column j of L at a time.
             let mut t = [V::zero(); NU];
             for i in 0..NU {
                 t[i] = V::load(at(&hut.0[i], v));
             }
-            for j in 0..NU {
-                let tj = t[j];
-                for i in (j + 1)..NU {
-                    t[i] = V::splat(fwd[j][i]).neg_mul_add(tj, t[i]);
+            // M_i = Σ_{j≤i} X_ij H_ux,j, from the last row (H_ux,i is not needed after M_i).
+            for i in (0..NU).rev() {
+                let mut a = V::splat(x[i][0]).mul(t[0]);
+                for j in 1..=i {
+                    a = V::splat(x[i][j]).mul_add(t[j], a);
                 }
-                t[j] = tj.mul(V::splat(inv_diag[j]));
-                t[j].store(at_mut(&mut m.0[j], v));
+                t[i] = a;
+                a.store(at_mut(&mut m.0[i], v));
             }
-            // Backward: t ← −L'⁻¹t, row j of L' (column j of L) at a time from the last.
-            for j in (0..NU).rev() {
-                let tj = t[j];
-                for i in 0..j {
-                    t[i] = V::splat(bwd[i][j]).neg_mul_add(tj, t[i]);
+            // K_i = −Σ_{j≥i} X_ji M_j, from the first row (M_i is not needed after K_i).
+            for i in 0..NU {
+                let mut a = V::splat(-x[NU - 1][i]).mul(t[NU - 1]);
+                for j in (i..NU - 1).rev() {
+                    a = V::splat(x[j][i]).neg_mul_add(t[j], a);
                 }
-                t[j] = tj.mul(V::splat(-inv_diag[j]));
-                check = zero.mul_add(t[j], check);
+                t[i] = a;
+                check = zero.mul_add(a, check);
             }
             let lo = V::transpose([t[0], t[1], t[2], t[3]]);
             let hi = V::transpose([t[4], t[5], t[6], t[7]]);
@@ -546,10 +578,10 @@ pub(crate) unsafe fn gain<V: Lanes>(
     }
 }
 
-/// Rows from vector `VS` on of columns c, c + 1 of P = H_xx − M'M with H_xx = Q + A'F
+/// Rows from vector `VS` on of the `W` columns c.. of P = H_xx − M'M with H_xx = Q + A'F
 /// (column c: Q[:, c] + T'F[:, c] + Σ_l F[IO + l, c] a_om[l, :]' − Σ_i M[i, c] M[i, :]').
 #[inline(always)]
-unsafe fn p_pair<V: Lanes, const VS: usize>(
+unsafe fn p_cols<V: Lanes, const VS: usize>(
     f: &Cols<NX>,
     q: &SMatrix<f64, NX, NX>,
     at_om: &Cols<N_OM>,
@@ -559,34 +591,36 @@ unsafe fn p_pair<V: Lanes, const VS: usize>(
     p: &mut Cols<NX>,
 ) {
     unsafe {
-        let (f0, f1) = (&f.0[c], &f.0[c + 1]);
-        let mut x0 = [V::zero(); NV];
-        let mut x1 = [V::zero(); NV];
-        for v in VS..NV {
-            x0[v] = add_tt(load_state(q.data.0[c].as_ptr(), v), f0, v, dt);
-            x1[v] = add_tt(load_state(q.data.0[c + 1].as_ptr(), v), f1, v, dt);
+        let mut x = [[V::zero(); NV]; W];
+        for w in 0..W {
+            for v in VS..NV {
+                x[w][v] = add_tt(load_state(q.data.0[c + w].as_ptr(), v), &f.0[c + w], v, dt);
+            }
         }
         for l in 0..N_OM {
-            let (s0, s1) = (V::splat(f0[IO + l]), V::splat(f1[IO + l]));
+            let s: [V; W] = std::array::from_fn(|w| V::splat(f.0[c + w][IO + l]));
             let col = &at_om.0[l];
             for v in VS..NV {
                 let av = V::load(at(col, v));
-                x0[v] = s0.mul_add(av, x0[v]);
-                x1[v] = s1.mul_add(av, x1[v]);
+                for w in 0..W {
+                    x[w][v] = s[w].mul_add(av, x[w][v]);
+                }
             }
         }
         for i in 0..NU {
             let mi = &m.0[i];
-            let (s0, s1) = (V::splat(mi[c]), V::splat(mi[c + 1]));
+            let s: [V; W] = std::array::from_fn(|w| V::splat(mi[c + w]));
             for v in VS..NV {
                 let mv = V::load(at(mi, v));
-                x0[v] = s0.neg_mul_add(mv, x0[v]);
-                x1[v] = s1.neg_mul_add(mv, x1[v]);
+                for w in 0..W {
+                    x[w][v] = s[w].neg_mul_add(mv, x[w][v]);
+                }
             }
         }
-        for v in VS..NV {
-            x0[v].store(at_mut(&mut p.0[c], v));
-            x1[v].store(at_mut(&mut p.0[c + 1], v));
+        for w in 0..W {
+            for v in VS..NV {
+                x[w][v].store(at_mut(&mut p.0[c + w], v));
+            }
         }
     }
 }
@@ -604,14 +638,14 @@ pub(crate) unsafe fn p_lower<V: Lanes>(
 ) {
     unsafe {
         let dt = V::splat(dt);
-        for c in (0..IV).step_by(2) {
-            p_pair::<V, 0>(f, q, at_om, m, dt, c, p);
+        for c in (0..IV).step_by(W) {
+            p_cols::<V, 0>(f, q, at_om, m, dt, c, p);
         }
-        for c in (IV..IO).step_by(2) {
-            p_pair::<V, { IV / 4 }>(f, q, at_om, m, dt, c, p);
+        for c in (IV..IO).step_by(W) {
+            p_cols::<V, { IV / 4 }>(f, q, at_om, m, dt, c, p);
         }
-        for c in (IO..NX).step_by(2) {
-            p_pair::<V, { IO / 4 }>(f, q, at_om, m, dt, c, p);
+        for c in (IO..NX).step_by(W) {
+            p_cols::<V, { IO / 4 }>(f, q, at_om, m, dt, c, p);
         }
     }
 }
@@ -661,17 +695,6 @@ pub(crate) unsafe fn p_times_c<V: Lanes>(p: &Cols<NX>, c_om: &[f64; N_OM], out: 
         }
         for v in 0..NV {
             store_state(x[v], out.as_mut_ptr(), v);
-        }
-    }
-}
-
-/// Prefetches the `bytes` bytes from `p` (one hint per 64-byte cache line).
-#[inline(always)]
-pub(crate) unsafe fn prefetch<V: Lanes, T>(p: *const T, bytes: usize) {
-    unsafe {
-        let p = p as *const u8;
-        for off in (0..bytes).step_by(64) {
-            V::prefetch(p.add(off));
         }
     }
 }
