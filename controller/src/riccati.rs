@@ -82,10 +82,14 @@ impl InputCholesky {
 }
 
 /// Cholesky factor of the symmetric `a` (column-major, lower triangle read); None unless
-/// positive definite with finite entries. `between(j)` runs after column j: independent work
-/// placed there executes while the column's serial square root and division are in flight.
+/// positive definite with finite entries. `between(j, f)` runs after column j with the factor
+/// so far (columns 0..=j): work placed there executes while the next column's serial square
+/// root and division are in flight.
 #[inline(always)]
-fn cholesky(a: &[[f64; NU]; NU], mut between: impl FnMut(usize)) -> Option<InputCholesky> {
+fn cholesky(
+    a: &[[f64; NU]; NU],
+    mut between: impl FnMut(usize, &InputCholesky),
+) -> Option<InputCholesky> {
     let mut f = InputCholesky::ZERO;
     for j in 0..NU {
         let mut d = a[j][j];
@@ -107,13 +111,13 @@ fn cholesky(a: &[[f64; NU]; NU], mut between: impl FnMut(usize)) -> Option<Input
             }
             f.l[j][i] = v * f.inv_diag[j];
         }
-        between(j);
+        between(j, &f);
     }
     Some(f)
 }
 
 /// Floating-point operations (a multiply-add counts 2) of one stage of [`Riccati::factor`],
-/// counted from the loops of [`crate::riccati_kernels`] over the NX useful rows (the padding
+/// counted from the loops of the kernels (`riccati_kernels.rs`) over the NX useful rows (the padding
 /// rows are not counted): the work a GFLOP/s figure of the factorisation divides by. Per term,
 /// in the order the stage does them (N_OM = 6 dense OM rows, block starts 0, IV, IO):
 /// - F = PA: NX columns of N_OM axpys of length NX, plus the dt·P[:, j − IV] multiply-add of
@@ -315,7 +319,7 @@ impl Riccati {
             // H_uu = L L' (column-major L). H_ux' = S + A'G and F = P A (needed for H_xx only,
             // so not at stage 0) do not depend on the factor: they run between its columns.
             let mut unit = 0;
-            let chol = cholesky(&huu, |_| {
+            let chol = cholesky(&huu, |j, partial| {
                 for _ in 0..2 {
                     // SAFETY: as above.
                     unsafe {
@@ -328,16 +332,21 @@ impl Riccati {
                     }
                     unit += 1;
                 }
+                // Row j of X = L⁻¹ and of M = X H_ux (H_ux rows 2u, 2u + 1 come from unit u,
+                // run after column u/2 ≤ j, so rows 0..=j are done).
+                // SAFETY: as above.
+                unsafe {
+                    kernels::inverse_factor_row::<V>(&partial.l, &partial.inv_diag, j, &mut l_inv);
+                    kernels::m_row::<V>(&hut, &l_inv, j, &mut m);
+                }
             })
             .ok_or(FactorError { stage: k })?;
             const { assert!(2 * NU >= kernels::HUX_UNITS + kernels::PA_UNITS) };
-            // X = L⁻¹, M = X H_ux (rows of length NX), K = −X'M = −H_uu⁻¹H_ux and
-            // P_k = H_xx − M'M = H_xx + H_ux'K.
+            // K = −X'M = −H_uu⁻¹H_ux and P_k = H_xx − M'M = H_xx + H_ux'K.
             // SAFETY: as above.
             let finite = unsafe {
                 kernels::p_times_c::<V>(&p, &dynamics.c_om.data.0[0], &mut self.p_c[k].data.0[0]);
-                kernels::inverse_factor::<V>(&chol.l, &chol.inv_diag, &mut l_inv);
-                kernels::gain::<V>(&hut, &l_inv, &mut m, &mut self.gain[k])
+                kernels::gain::<V>(&m, &l_inv, &mut self.gain[k])
             };
             if !finite {
                 return Err(FactorError { stage: k });

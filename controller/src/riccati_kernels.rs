@@ -484,7 +484,7 @@ pub(crate) unsafe fn hux_t_unit<V: Lanes>(
     }
 }
 
-/// The NU×NU identity as rows (the right-hand sides of [`inverse_factor`]).
+/// The NU×NU identity as rows (the right-hand sides of [`inverse_factor_row`]).
 const IDENTITY: InputCols<NU> = {
     let mut e = InputCols::<NU>::ZERO;
     let mut i = 0;
@@ -495,43 +495,69 @@ const IDENTITY: InputCols<NU> = {
     e
 };
 
-/// X = L⁻¹ for H_uu = L L' (`l[c][r]` = L_rc, `inv_diag[i]` = 1/L_ii), lower triangular, as
-/// rows (`x.0[i][j]` = X_ij): row i is (e_i − Σ_{k<i} L_ik X_k)/L_ii.
+/// Row i of X = L⁻¹ for H_uu = L L' (`l[c][r]` = L_rc, `inv_diag[i]` = 1/L_ii), lower
+/// triangular, as rows (`x.0[i][j]` = X_ij): (e_i − Σ_{k<i} L_ik X_k)/L_ii. Needs rows 0..i of
+/// X and columns 0..=i of L.
 #[inline(always)]
-pub(crate) unsafe fn inverse_factor<V: Lanes>(
+pub(crate) unsafe fn inverse_factor_row<V: Lanes>(
     l: &[[f64; NU]; NU],
     inv_diag: &[f64; NU],
+    i: usize,
     x: &mut InputCols<NU>,
 ) {
     unsafe {
-        for i in 0..NU {
-            let mut a = [V::zero(); NUV];
+        let mut a = [V::zero(); NUV];
+        for v in 0..NUV {
+            a[v] = V::load(IDENTITY.0[i][4 * v..].as_ptr());
+        }
+        for k in 0..i {
+            let s = V::splat(l[k][i]);
             for v in 0..NUV {
-                a[v] = V::load(IDENTITY.0[i][4 * v..].as_ptr());
+                a[v] = s.neg_mul_add(V::load(x.0[k][4 * v..].as_ptr()), a[v]);
             }
-            for k in 0..i {
-                let s = V::splat(l[k][i]);
-                for v in 0..NUV {
-                    a[v] = s.neg_mul_add(V::load(x.0[k][4 * v..].as_ptr()), a[v]);
-                }
-            }
-            let inv = V::splat(inv_diag[i]);
-            for v in 0..NUV {
-                a[v].mul(inv).store(x.0[i][4 * v..].as_mut_ptr());
-            }
+        }
+        let inv = V::splat(inv_diag[i]);
+        for v in 0..NUV {
+            a[v].mul(inv).store(x.0[i][4 * v..].as_mut_ptr());
         }
     }
 }
 
-/// With X = L⁻¹ ([`inverse_factor`]): the rows of M = X H_ux into `m` and K = −X'M =
-/// −H_uu⁻¹H_ux into the column-major NU×NX `gain`, four columns of H_ux at a time (each row
-/// of M and K a short independent sum, no serial chain across rows). Returns whether every
-/// entry of K is finite.
+/// Row i of M = X H_ux = L⁻¹H_ux (X from [`inverse_factor_row`], rows 0..=i of H_ux in `hut`):
+/// Σ_{j≤i} X_ij H_ux,j.
 #[inline(always)]
-pub(crate) unsafe fn gain<V: Lanes>(
+pub(crate) unsafe fn m_row<V: Lanes>(
     hut: &Cols<NU>,
     x: &InputCols<NU>,
+    i: usize,
     m: &mut Cols<NU>,
+) {
+    unsafe {
+        let xi = &x.0[i];
+        let mut a = [V::zero(); NV];
+        let s = V::splat(xi[0]);
+        for v in 0..NV {
+            a[v] = s.mul(V::load(at(&hut.0[0], v)));
+        }
+        for j in 1..=i {
+            let s = V::splat(xi[j]);
+            for v in 0..NV {
+                a[v] = s.mul_add(V::load(at(&hut.0[j], v)), a[v]);
+            }
+        }
+        for v in 0..NV {
+            a[v].store(at_mut(&mut m.0[i], v));
+        }
+    }
+}
+
+/// K = −X'M = −H_uu⁻¹H_ux (X, M from [`inverse_factor_row`] and [`m_row`]) into the
+/// column-major NU×NX `gain`, four columns at a time (each row of K an independent sum).
+/// Returns whether every entry of K is finite.
+#[inline(always)]
+pub(crate) unsafe fn gain<V: Lanes>(
+    m: &Cols<NU>,
+    x: &InputCols<NU>,
     gain: &mut SMatrix<f64, NU, NX>,
 ) -> bool {
     unsafe {
@@ -543,16 +569,7 @@ pub(crate) unsafe fn gain<V: Lanes>(
         for v in 0..NV {
             let mut t = [V::zero(); NU];
             for i in 0..NU {
-                t[i] = V::load(at(&hut.0[i], v));
-            }
-            // M_i = Σ_{j≤i} X_ij H_ux,j, from the last row (H_ux,i is not needed after M_i).
-            for i in (0..NU).rev() {
-                let mut a = V::splat(x[i][0]).mul(t[0]);
-                for j in 1..=i {
-                    a = V::splat(x[i][j]).mul_add(t[j], a);
-                }
-                t[i] = a;
-                a.store(at_mut(&mut m.0[i], v));
+                t[i] = V::load(at(&m.0[i], v));
             }
             // K_i = −Σ_{j≥i} X_ji M_j, from the first row (M_i is not needed after K_i).
             for i in 0..NU {
