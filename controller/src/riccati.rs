@@ -117,9 +117,9 @@ fn cholesky(
 }
 
 /// Floating-point operations (a multiply-add counts 2) of one stage of [`Riccati::factor`],
-/// counted from the loops of the kernels (`riccati_kernels.rs`) over the NX useful rows (the padding
-/// rows are not counted): the work a GFLOP/s figure of the factorisation divides by. Per term,
-/// in the order the stage does them (N_OM = 6 dense OM rows, block starts 0, IV, IO):
+/// counted from the loops of the kernels (`riccati_kernels.rs`) over the NX useful rows (the
+/// padding rows are not counted): the work a GFLOP/s figure of the factorisation divides by.
+/// Per term (N_OM = 6 dense OM rows, block starts 0, IV, IO):
 /// - F = PA: NX columns of N_OM axpys of length NX, plus the dt·P[:, j − IV] multiply-add of
 ///   the IV velocity columns;
 /// - G = PB: NU columns of h·P[:, i] + dt·P[:, IV + i] (a multiply and a multiply-add per row)

@@ -394,8 +394,8 @@ pub(crate) unsafe fn pb<V: Lanes>(
     }
 }
 
-/// H_uu = R + B'G (column i: R[:, i] + h G[0..NU, i] + dt G[IV.., i] + Σ_l G[IO + l, i] b_om[l, :]'),
-/// not yet symmetrised.
+/// H_uu = R + B'G, not yet symmetrised (column i: R[:, i] + h G[0..NU, i] + dt G[IV.., i] +
+/// Σ_l G[IO + l, i] b_om[l, :]').
 #[inline(always)]
 pub(crate) unsafe fn huu<V: Lanes>(
     g: &Cols<NU>,
