@@ -7,6 +7,11 @@
 //! H_uu = R + B'PB, H_ux = S' + B'PA, H_xx = Q + A'PA, K = −H_uu⁻¹H_ux, P_k = H_xx + H_ux'K,
 //! and with pc = P_{k+1}c_k + p_{k+1}: h_u = r + B'pc, h_x = q + A'pc, d = −H_uu⁻¹h_u,
 //! p_k = h_x + K'h_u. Forward: u_k = K_k x_k + d_k, x_{k+1} = A_k x_k + B_k u_k + c_k.
+//!
+//! The factorisation computes each stage with the kernels of `riccati_kernels.rs` as G = PB,
+//! H_uu, H_uu = L L', H_ux' = S + A'G, F = PA, X = L⁻¹, M = X H_ux, K = −X'M and
+//! P_k = Q + A'F − M'M; the work that does not depend on L runs between the columns of the
+//! factor, hiding its serial square roots and divisions.
 
 // Index loops here mirror the matrix formulas and the row layout's index arithmetic.
 #![allow(clippy::needless_range_loop)]
@@ -232,7 +237,9 @@ impl Riccati {
         self.gain.len()
     }
 
-    /// Backward factorisation of the QP's Hessian plus `shift`.
+    /// Backward factorisation of the QP's Hessian plus `shift`. On x86-64 with AVX2 and FMA
+    /// it runs on those registers with fused multiply-adds, elsewhere on the portable path:
+    /// the two agree to rounding, so results are bit-reproducible per CPU kind, not across.
     pub fn factor(&mut self, qp: &StageQp, shift: &HessianShift) -> Result<(), FactorError> {
         #[cfg(target_arch = "x86_64")]
         {
