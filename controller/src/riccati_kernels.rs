@@ -715,3 +715,56 @@ pub(crate) unsafe fn p_times_c<V: Lanes>(p: &Cols<NX>, c_om: &[f64; N_OM], out: 
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A padded column-major matrix with distinct entries below each column's block start (the
+    /// part [`p_lower`] writes) and NaN above it (the part [`mirror_upper`] must overwrite).
+    fn lower_blocks() -> Cols<NX> {
+        let mut p = Cols::<NX>::ZERO;
+        for c in 0..NX {
+            let start = if c < IV {
+                0
+            } else if c < IO {
+                IV
+            } else {
+                IO
+            };
+            for r in 0..NX {
+                p.0[c][r] = if r >= start {
+                    // Entry (r, c) of a symmetric matrix: the same number at (c, r).
+                    let (a, b) = (r.max(c), r.min(c));
+                    1.0 + (a * NX + b) as f64
+                } else {
+                    f64::NAN
+                };
+            }
+        }
+        p
+    }
+
+    fn check_mirror<V: Lanes>() {
+        let mut p = lower_blocks();
+        // SAFETY: the pointers stay in `p`; the callers check the CPU for `Avx2`.
+        unsafe { mirror_upper::<V>(&mut p) };
+        for c in 0..NX {
+            for r in 0..NX {
+                assert_eq!(p.0[c][r], p.0[r][c], "({r}, {c})");
+                assert_eq!(p.0[c][r], 1.0 + (r.max(c) * NX + r.min(c)) as f64);
+            }
+            // The padding rows are not touched.
+            assert_eq!(p.0[c][NX..], [0.0; NP - NX]);
+        }
+    }
+
+    #[test]
+    fn the_mirror_fills_the_upper_blocks_from_the_lower_ones() {
+        check_mirror::<Portable>();
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            check_mirror::<Avx2>();
+        }
+    }
+}
