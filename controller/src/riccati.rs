@@ -308,7 +308,10 @@ impl Riccati {
             let dynamics = &qp.dynamics[k];
             let cost = &qp.cost[k];
             let dt = dynamics.dt;
-            kernels::transpose_om(&dynamics.a_om, &dynamics.b_om, &mut a_om_t, &mut b_om_t);
+            // SAFETY: the kernels' pointers stay in their arrays; the CPU supports `V`.
+            unsafe {
+                kernels::transpose_om::<V>(&dynamics.a_om, &dynamics.b_om, &mut a_om_t, &mut b_om_t)
+            };
             // SAFETY (all kernels): every pointer they form lies in the arrays passed in; the
             // CPU supports `V` (the caller's promise).
             let mut huu = unsafe {

@@ -261,24 +261,56 @@ unsafe fn store_state<V: Lanes>(x: V, col: *mut f64, v: usize) {
     }
 }
 
-/// The OM rows of A as padded columns (`out[l]` = a_om[l, :]') and of B (`bt[l]` = b_om[l, :]').
+/// The OM rows of A as padded columns (`out[l]` = a_om[l, :]') and of B (`bt[l]` = b_om[l, :]'),
+/// by 4×4 register transposes of four columns at a time (rows 0..4, then rows 4..6).
 #[inline(always)]
-pub(crate) fn transpose_om(
+pub(crate) unsafe fn transpose_om<V: Lanes>(
     a_om: &SMatrix<f64, N_OM, NX>,
     b_om: &SMatrix<f64, N_OM, NU>,
     at: &mut Cols<N_OM>,
     bt: &mut InputCols<N_OM>,
 ) {
-    let a = &a_om.data.0;
-    for j in 0..NX {
-        for l in 0..N_OM {
-            at.0[l][j] = a[j][l];
+    const { assert!(N_OM == 6) };
+    unsafe {
+        let a = a_om.as_slice().as_ptr();
+        for jb in 0..NV {
+            // Columns 4jb.. of a_om (the last block has NX − 4jb < 4; its padding lanes stay 0).
+            let cols = (NX - 4 * jb).min(4);
+            let top: [V; 4] = std::array::from_fn(|t| {
+                if t < cols {
+                    V::loadu(a.add((4 * jb + t) * N_OM))
+                } else {
+                    V::zero()
+                }
+            });
+            let bottom: [V; 4] = std::array::from_fn(|t| {
+                if t < cols {
+                    V::load2(a.add((4 * jb + t) * N_OM + 4))
+                } else {
+                    V::zero()
+                }
+            });
+            let top = V::transpose(top);
+            let bottom = V::transpose(bottom);
+            for l in 0..4 {
+                top[l].store(at_mut(&mut at.0[l], jb));
+            }
+            for l in 0..2 {
+                bottom[l].store(at_mut(&mut at.0[4 + l], jb));
+            }
         }
-    }
-    let b = &b_om.data.0;
-    for i in 0..NU {
-        for l in 0..N_OM {
-            bt.0[l][i] = b[i][l];
+        let b = b_om.as_slice().as_ptr();
+        for ib in 0..NUV {
+            let top: [V; 4] = std::array::from_fn(|t| V::loadu(b.add((4 * ib + t) * N_OM)));
+            let bottom: [V; 4] = std::array::from_fn(|t| V::load2(b.add((4 * ib + t) * N_OM + 4)));
+            let top = V::transpose(top);
+            let bottom = V::transpose(bottom);
+            for l in 0..4 {
+                top[l].store(bt.0[l][4 * ib..].as_mut_ptr());
+            }
+            for l in 0..2 {
+                bottom[l].store(bt.0[4 + l][4 * ib..].as_mut_ptr());
+            }
         }
     }
 }
@@ -756,6 +788,33 @@ mod tests {
             }
             // The padding rows are not touched.
             assert_eq!(p.0[c][NX..], [0.0; NP - NX]);
+        }
+    }
+
+    fn check_transpose_om<V: Lanes>() {
+        let a = SMatrix::<f64, N_OM, NX>::from_fn(|l, j| (l * 100 + j) as f64 + 0.5);
+        let b = SMatrix::<f64, N_OM, NU>::from_fn(|l, i| -((l * 100 + i) as f64) - 0.25);
+        let mut at = Cols::<N_OM>::ZERO;
+        let mut bt = InputCols::<N_OM>::ZERO;
+        // SAFETY: the pointers stay in the matrices; the callers check the CPU for `Avx2`.
+        unsafe { transpose_om::<V>(&a, &b, &mut at, &mut bt) };
+        for l in 0..N_OM {
+            for j in 0..NX {
+                assert_eq!(at.0[l][j], a[(l, j)], "a_om ({l}, {j})");
+            }
+            assert_eq!(at.0[l][NX..], [0.0; NP - NX], "padding of row {l}");
+            for i in 0..NU {
+                assert_eq!(bt.0[l][i], b[(l, i)], "b_om ({l}, {i})");
+            }
+        }
+    }
+
+    #[test]
+    fn the_om_rows_are_transposed_into_padded_columns() {
+        check_transpose_om::<Portable>();
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            check_transpose_om::<Avx2>();
         }
     }
 
