@@ -103,6 +103,19 @@ const LINE_SEARCH_START_MAX: f64 = 4.0;
 /// is one branch-free pass, checked once.
 const ROW_CHUNK: usize = 256;
 
+/// v clamped to [lo, hi] (lo ≤ hi, checked when the rows are collected): `f64::clamp` without
+/// its assertion, so the per-row passes stay branch-free.
+#[inline(always)]
+fn project(v: f64, lo: f64, hi: f64) -> f64 {
+    if v < lo {
+        lo
+    } else if v > hi {
+        hi
+    } else {
+        v
+    }
+}
+
 /// −1 below the lower bound, +1 above the upper bound, 0 inside.
 #[inline]
 fn side(v: f64, lo: f64, hi: f64) -> i8 {
@@ -125,8 +138,10 @@ pub struct AlmSolver {
     lambda: Vec<f64>,
     /// λ_i/μ_i (changes only with the multipliers and penalties).
     lambda_mu: Vec<f64>,
-    /// Initial penalties of the rows, for the bounds they were computed from.
+    /// Initial penalties of the rows, and their caps (`penalty_max`·weight), for the bounds
+    /// they were computed from.
     mu_initial: Vec<f64>,
+    mu_max: Vec<f64>,
     initial_lo: Vec<f64>,
     initial_hi: Vec<f64>,
     /// c_i'w at the current iterate.
@@ -186,6 +201,7 @@ impl AlmSolver {
             lambda: Vec::new(),
             lambda_mu: Vec::new(),
             mu_initial: Vec::new(),
+            mu_max: Vec::new(),
             initial_lo: Vec::new(),
             initial_hi: Vec::new(),
             cw: Vec::new(),
@@ -253,10 +269,19 @@ impl AlmSolver {
         // The initial penalties depend only on the bounds, which rarely change between cycles.
         if self.mu_initial.len() != m || self.initial_lo != self.lo || self.initial_hi != self.hi {
             self.mu_initial.resize(m, 0.0);
-            for ((mu, &lo), &hi) in self.mu_initial.iter_mut().zip(&self.lo).zip(&self.hi) {
+            self.mu_max.resize(m, 0.0);
+            let mu_cap = self.settings.penalty_max;
+            for (((mu, cap), &lo), &hi) in self
+                .mu_initial
+                .iter_mut()
+                .zip(self.mu_max.iter_mut())
+                .zip(&self.lo)
+                .zip(&self.hi)
+            {
                 // A row without a finite bound is inert; any positive μ keeps λ/μ defined.
                 let w = row_weight(lo, hi);
                 *mu = if w > 0.0 { mu0 * w } else { 1.0 };
+                *cap = mu_cap * w;
             }
             self.initial_lo.clone_from(&self.lo);
             self.initial_hi.clone_from(&self.hi);
@@ -417,7 +442,7 @@ impl AlmSolver {
             let s = cn - c;
             let v0 = c + q;
             if a != 0 {
-                let e = v0 - v0.clamp(lo, hi);
+                let e = v0 - project(v0, lo, hi);
                 g -= mu * s * (s + e);
             }
             let v1 = v0 + tau_max * s;
@@ -438,7 +463,7 @@ impl AlmSolver {
         let (mut g, mut slope) = (g0 + tau * curv, curv);
         for &[v0, s, lo, hi, mu] in &self.line_rows {
             let v = v0 + tau * s;
-            let e = v - v.clamp(lo, hi);
+            let e = v - project(v, lo, hi);
             if e != 0.0 {
                 g += mu * s * e;
                 slope += mu * s * s;
@@ -790,28 +815,27 @@ impl AlmSolver {
             // Multiplier update and the primal residual.
             outer += 1;
             let mut residual: f64 = 0.0;
-            for (((((mu, &c), l), q), prev), (&lo, &hi)) in self
+            for ((((mu, &c), l), (q, prev)), ((&lo, &hi), &cap)) in self
                 .mu
                 .iter_mut()
                 .zip(&self.cw)
                 .zip(self.lambda.iter_mut())
-                .zip(self.lambda_mu.iter_mut())
-                .zip(self.residual_prev.iter_mut())
-                .zip(self.lo.iter().zip(&self.hi))
+                .zip(self.lambda_mu.iter_mut().zip(self.residual_prev.iter_mut()))
+                .zip(self.lo.iter().zip(&self.hi).zip(&self.mu_max))
             {
                 let v = c + *q;
-                let p = v.clamp(lo, hi);
+                let p = project(v, lo, hi);
                 let r = (c - p).abs();
                 let d = v - p;
                 *l = *mu * d;
                 residual = residual.max(r);
-                *q = if r > st.eps_abs && r > st.residual_decrease * *prev {
-                    *mu = (*mu * st.penalty_growth).min(st.penalty_max * row_weight(lo, hi));
-                    *l / *mu
-                } else {
-                    // λ/μ = v − Π(v) for an unchanged penalty (no division).
-                    d
-                };
+                // Branch-free (the pass vectorises): both outcomes are computed, one is kept.
+                let grow = (r > st.eps_abs) & (r > st.residual_decrease * *prev);
+                let grown = (*mu * st.penalty_growth).min(cap);
+                let q_grown = *l / grown;
+                *mu = if grow { grown } else { *mu };
+                // λ/μ = v − Π(v) for an unchanged penalty (no division).
+                *q = if grow { q_grown } else { d };
                 *prev = r;
             }
             report.primal_residual = residual;
