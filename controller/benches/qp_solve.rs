@@ -9,7 +9,7 @@ use std::time::Duration;
 
 use controller::dims::*;
 use controller::qp::{QpSolution, StageQp};
-use controller::riccati::{HessianShift, Riccati};
+use controller::riccati::{HessianShift, Riccati, RowTerms};
 use controller::{AlmSettings, AlmSolver, ManualClock, MpcConfig, QpSolver, StandInModel};
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -53,6 +53,39 @@ fn bench(c: &mut Criterion) {
     riccati.factor(&qp, &shift).unwrap();
     group.bench_function("riccati_solve_409", |b| {
         b.iter(|| riccati.solve(black_box(&qp), &lin_x, &lin_u, &mut x, &mut u))
+    });
+    // A step's Newton point with two new correction columns (rows at stages 200 and 400):
+    // in one sweep, and as three separate solves.
+    let rows: Vec<RowTerms> = [200, 400]
+        .map(|stage| RowTerms {
+            stage,
+            lin_x: StateVector::from_fn(|i, _| if i == 3 { 1.0 } else { 0.0 }),
+            lin_u: InputVector::zeros(),
+        })
+        .to_vec();
+    let mut col_x = vec![vec![StateVector::zeros(); n + 1]; 2];
+    let mut col_u = vec![vec![InputVector::zeros(); n]; 2];
+    group.bench_function("riccati_solve_409_2_columns_one_sweep", |b| {
+        b.iter(|| {
+            riccati.solve_with_columns(
+                black_box(&qp),
+                &lin_x,
+                &lin_u,
+                &mut x,
+                &mut u,
+                &rows,
+                col_x.iter_mut(),
+                col_u.iter_mut(),
+            )
+        })
+    });
+    group.bench_function("riccati_solve_409_2_columns_apart", |b| {
+        b.iter(|| {
+            riccati.solve(black_box(&qp), &lin_x, &lin_u, &mut x, &mut u);
+            for ((row, cx), cu) in rows.iter().zip(&mut col_x).zip(&mut col_u) {
+                riccati.solve_homogeneous(&qp, row, cx, cu);
+            }
+        })
     });
     let clock = ManualClock::new(Duration::ZERO);
     let mut alm = AlmSolver::new(AlmSettings::default(), n);

@@ -16,7 +16,7 @@ use nalgebra::SVector;
 
 use crate::dims::*;
 use crate::qp::{QpSolution, StageQp};
-use crate::riccati::HessianShift;
+use crate::riccati::{HessianShift, RowTerms};
 
 /// Which constraint a row is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -140,7 +140,7 @@ impl RowLayout {
 
     /// Row `r` as linear terms: its stage k and c_r's parts on x_k and on u_k.
     #[inline(always)]
-    pub fn row_terms(&self, qp: &StageQp, r: usize) -> (usize, StateVector, InputVector) {
+    pub fn row_terms(&self, qp: &StageQp, r: usize) -> RowTerms {
         let row = self.decode(r);
         let (mut x, mut u) = (StateVector::zeros(), InputVector::zeros());
         match row.kind {
@@ -152,7 +152,11 @@ impl RowLayout {
                 x[IV + b.axis] += b.coef_v;
             }
         }
-        (row.stage, x, u)
+        RowTerms {
+            stage: row.stage,
+            lin_x: x,
+            lin_u: u,
+        }
     }
 
     /// The multipliers of `sol` in row order (non-finite entries as 0).

@@ -29,7 +29,7 @@ use crate::clock::Clock;
 use crate::dims::*;
 use crate::mat_vec::{self, dot};
 use crate::qp::{QpSolution, StageQp};
-use crate::riccati::{HessianShift, Riccati};
+use crate::riccati::{HessianShift, Riccati, RowTerms, MAX_COLUMNS};
 use crate::solver::{SolveReport, SolveStatus, SolveTimer, TimedQpSolver};
 use crate::wall_time::RecentWallTime;
 
@@ -95,6 +95,8 @@ impl AlmSettings {
 /// Most rows by which the current model may differ from the factorised one (the rank of the
 /// Woodbury correction) before the Hessian is factorised again.
 pub const MAX_CORRECTIONS: usize = 12;
+// Every new column of a step fits in the step's one sweep.
+const _: () = assert!(MAX_CORRECTIONS <= MAX_COLUMNS);
 
 /// The first bracket of the line search: τ ∈ [0, 4] (the Newton point is τ = 1).
 const LINE_SEARCH_START_MAX: f64 = 4.0;
@@ -160,6 +162,8 @@ pub struct AlmSolver {
     /// Correction columns w_j = −G c_j for rows j (`column_rows`), valid for the current
     /// factorisation.
     column_rows: Vec<usize>,
+    /// Linear terms of the rows whose columns the next sweep computes.
+    new_rows: Vec<RowTerms>,
     column_x: Vec<Vec<StateVector>>,
     column_u: Vec<Vec<InputVector>>,
     /// Last outer iteration's residual per row (for the penalty update).
@@ -211,6 +215,7 @@ impl AlmSolver {
             changed: Vec::with_capacity(MAX_CORRECTIONS + 1),
             changes_fit: true,
             column_rows: Vec::with_capacity(MAX_CORRECTIONS),
+            new_rows: Vec::with_capacity(MAX_CORRECTIONS),
             column_x: Vec::new(),
             column_u: Vec::new(),
             residual_prev: Vec::new(),
@@ -555,29 +560,29 @@ impl AlmSolver {
         self.column_rows.truncate(keep);
     }
 
-    /// Ensures a correction column for every changed row (one homogeneous solve each).
+    /// Assigns a column slot to every changed row without a correction column and writes its
+    /// linear terms into `new_rows`; the new columns are the slots from the returned index on.
     #[inline(always)]
-    fn ensure_columns(&mut self, qp: &StageQp) {
+    fn plan_columns(&mut self, qp: &StageQp) -> usize {
+        self.new_rows.clear();
+        let fresh = |j: &usize, rows: &[usize]| !rows.contains(j);
+        let count = self
+            .changed
+            .iter()
+            .filter(|(j, _)| fresh(j, &self.column_rows))
+            .count();
+        if self.column_rows.len() + count > MAX_CORRECTIONS {
+            self.drop_unused_columns();
+        }
+        let first = self.column_rows.len();
         for c in 0..self.changed.len() {
             let j = self.changed[c].0;
-            if self.column_rows.contains(&j) {
-                continue;
+            if fresh(&j, &self.column_rows) {
+                self.new_rows.push(self.layout.row_terms(qp, j));
+                self.column_rows.push(j);
             }
-            if self.column_rows.len() == MAX_CORRECTIONS {
-                self.drop_unused_columns();
-            }
-            let slot = self.column_rows.len();
-            let (stage, lx, lu) = self.layout.row_terms(qp, j);
-            self.riccati.solve_homogeneous(
-                qp,
-                stage,
-                &lx,
-                &lu,
-                &mut self.column_x[slot],
-                &mut self.column_u[slot],
-            );
-            self.column_rows.push(j);
         }
+        first
     }
 
     /// Corrects the Newton point of the factorised model (in xt, ut) to the current model's:
@@ -757,19 +762,33 @@ impl AlmSolver {
                         return finish(report, SolveStatus::OutOfTime);
                     }
                 }
-                let columns_start = clock.now();
-                self.ensure_columns(qp);
-                report.correction_columns += new_columns;
                 let step_start = clock.now();
-                if new_columns > 0 {
-                    let per_column = step_start.saturating_sub(columns_start) / new_columns as u32;
+                let first = self.plan_columns(qp);
+                report.correction_columns += new_columns;
+                self.set_linear_terms(qp);
+                // The Newton point and the new correction columns in one pair of sweeps.
+                self.riccati.solve_with_columns(
+                    qp,
+                    &self.lin_x,
+                    &self.lin_u,
+                    &mut self.xt,
+                    &mut self.ut,
+                    &self.new_rows,
+                    self.column_x[first..].iter_mut(),
+                    self.column_u[first..].iter_mut(),
+                );
+                // A sweep with new columns is charged to them (with the main solve's share: a
+                // conservative estimate), the rest of the step to the step.
+                let step_start = if new_columns > 0 {
+                    let now = clock.now();
+                    let per_column = now.saturating_sub(step_start) / new_columns as u32;
                     self.column_time.observe(per_column);
                     // `None` orders below every `Some`: the running maximum.
                     column_this_solve = column_this_solve.max(Some(per_column));
-                }
-                self.set_linear_terms(qp);
-                self.riccati
-                    .solve(qp, &self.lin_x, &self.lin_u, &mut self.xt, &mut self.ut);
+                    now
+                } else {
+                    step_start
+                };
                 if !self.apply_correction(qp) {
                     return finish(report, SolveStatus::NonFinite);
                 }

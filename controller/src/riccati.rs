@@ -161,7 +161,61 @@ pub struct Riccati {
     gain: Vec<GainMatrix>,
     chol: Vec<InputCholesky>,
     p_c: Vec<StateVector>,
-    feedforward: Vec<InputVector>,
+    /// Per stage, for the backward sweep's products (rows as contiguous arrays, so each
+    /// product is a few axpys): the rows of K_k, and the OM rows of A_k and B_k.
+    sweep_rows: Vec<SweepRows>,
+}
+
+/// The rows of K_k, of A_k's and of B_k's OM blocks (see [`Riccati`]).
+#[derive(Clone, Copy, Debug)]
+struct SweepRows {
+    gain: [[f64; NX]; NU],
+    a_om: [[f64; NX]; N_OM],
+    b_om: [[f64; NU]; N_OM],
+}
+
+impl SweepRows {
+    const ZERO: Self = Self {
+        gain: [[0.0; NX]; NU],
+        a_om: [[0.0; NX]; N_OM],
+        b_om: [[0.0; NU]; N_OM],
+    };
+
+    /// B_k'v (the double integrator's part, then the OM rows').
+    #[inline(always)]
+    fn bt_mul(&self, dt: f64, v: &[f64; NX]) -> [f64; NU] {
+        let h = 0.5 * dt * dt;
+        let mut out = [0.0; NU];
+        for i in 0..NU {
+            out[i] = h * v[i] + dt * v[IV + i];
+        }
+        for l in 0..N_OM {
+            axpy(&mut out, v[IO + l], &self.b_om[l]);
+        }
+        out
+    }
+
+    /// A_k'v (the double integrator's part, then the OM rows').
+    #[inline(always)]
+    fn at_mul(&self, dt: f64, v: &[f64; NX]) -> [f64; NX] {
+        let mut out = [0.0; NX];
+        for i in 0..N_AXES {
+            out[i] = v[i];
+            out[IV + i] = dt * v[i] + v[IV + i];
+        }
+        for l in 0..N_OM {
+            axpy(&mut out, v[IO + l], &self.a_om[l]);
+        }
+        out
+    }
+
+    /// y + K_k'h.
+    #[inline(always)]
+    fn add_gain_t_mul(&self, y: &mut [f64; NX], h: &[f64; NU]) {
+        for (row, &hi) in self.gain.iter().zip(h) {
+            axpy(y, hi, row);
+        }
+    }
 }
 
 /// y += a·x on fixed-length arrays (vectorised by the compiler).
@@ -247,7 +301,7 @@ impl Riccati {
             gain: vec![GainMatrix::zeros(); n],
             chol: vec![InputCholesky::ZERO; n],
             p_c: vec![StateVector::zeros(); n],
-            feedforward: vec![InputVector::zeros(); n],
+            sweep_rows: vec![SweepRows::ZERO; n],
         }
     }
 
@@ -445,6 +499,11 @@ impl Riccati {
             }
             self.gain[k] = GainMatrix::from_fn(|i, c| kt[i][c]);
             self.chol[k] = chol;
+            self.sweep_rows[k] = SweepRows {
+                gain: kt,
+                a_om: a_om_t,
+                b_om: b_om_t,
+            };
         }
         Ok(())
     }
@@ -453,88 +512,184 @@ impl Riccati {
     /// (k = 0..N−1) added to the QP's own, from the QP's x_0; writes x (N+1) and u (N).
     #[inline(always)]
     pub fn solve(
-        &mut self,
+        &self,
         qp: &StageQp,
         lin_x: &[StateVector],
         lin_u: &[InputVector],
         x: &mut [StateVector],
         u: &mut [InputVector],
     ) {
+        let none: [&mut [StateVector]; 0] = [];
+        let none_u: [&mut [InputVector]; 0] = [];
+        self.sweep(qp, Some((lin_x, lin_u)), x, u, &[], none, none_u);
+    }
+
+    /// Solves the homogeneous part of the factorised problem for one constraint row: x_0 = 0,
+    /// no affine dynamics term and none of the QP's own linear terms, only `row.lin_x` on
+    /// x_`row.stage` and `row.lin_u` on u_`row.stage` (zero for stage N). Writes the minimiser
+    /// −G·c, with G the dynamics-constrained inverse of the factorised Hessian (a low-rank
+    /// correction's column).
+    #[inline(always)]
+    pub fn solve_homogeneous(
+        &self,
+        qp: &StageQp,
+        row: &RowTerms,
+        x: &mut [StateVector],
+        u: &mut [InputVector],
+    ) {
+        self.sweep(
+            qp,
+            None,
+            &mut [],
+            &mut [],
+            std::slice::from_ref(row),
+            [x],
+            [u],
+        );
+    }
+
+    /// [`Self::solve`] and, in the same two sweeps over the stages, the homogeneous solves of
+    /// `rows` (each as [`Self::solve_homogeneous`], into `col_x[j]`, `col_u[j]`): each stage's
+    /// factor and dynamics are read from memory once for all of them. Every solve's arithmetic
+    /// is exactly the one it has alone. At most [`MAX_COLUMNS`] rows.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub fn solve_with_columns<X, U>(
+        &self,
+        qp: &StageQp,
+        lin_x: &[StateVector],
+        lin_u: &[InputVector],
+        x: &mut [StateVector],
+        u: &mut [InputVector],
+        rows: &[RowTerms],
+        col_x: impl IntoIterator<Item = X>,
+        col_u: impl IntoIterator<Item = U>,
+    ) where
+        X: AsMut<[StateVector]>,
+        U: AsMut<[InputVector]>,
+    {
+        self.sweep(qp, Some((lin_x, lin_u)), x, u, rows, col_x, col_u);
+    }
+
+    /// The backward and forward sweeps of [`Self::solve_with_columns`]; without linear terms
+    /// the main solve is skipped (x and u untouched). The feedforward terms d_k are kept in u_k
+    /// between the sweeps (u_k = K_k x_k + d_k then overwrites them).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn sweep<X, U>(
+        &self,
+        qp: &StageQp,
+        main: Option<(&[StateVector], &[InputVector])>,
+        x: &mut [StateVector],
+        u: &mut [InputVector],
+        rows: &[RowTerms],
+        col_x: impl IntoIterator<Item = X>,
+        col_u: impl IntoIterator<Item = U>,
+    ) where
+        X: AsMut<[StateVector]>,
+        U: AsMut<[InputVector]>,
+    {
         let n = qp.stages();
-        let mut p = qp.terminal_qv + lin_x[n];
-        for k in (0..n).rev() {
-            let dynamics = &qp.dynamics[k];
-            let cost = &qp.cost[k];
-            let pc = self.p_c[k] + p;
-            let hu = cost.rv + lin_u[k] + dynamics.bt_mul(&pc);
-            let mut d = hu;
-            self.chol[k].solve(&mut d);
-            self.feedforward[k] = -d;
-            if k > 0 {
-                let hx = cost.qv + lin_x[k] + dynamics.at_mul(&pc);
-                p = hx + mat_vec::tr_mul(&self.gain[k], &hu);
+        let m = rows.len();
+        assert!(m <= MAX_COLUMNS, "at most {MAX_COLUMNS} columns per sweep");
+        let mut cx: [Option<X>; MAX_COLUMNS] = std::array::from_fn(|_| None);
+        let mut cu: [Option<U>; MAX_COLUMNS] = std::array::from_fn(|_| None);
+        for (slot, c) in cx.iter_mut().zip(col_x).take(m) {
+            *slot = Some(c);
+        }
+        for (slot, c) in cu.iter_mut().zip(col_u).take(m) {
+            *slot = Some(c);
+        }
+        let mut p = main.map_or(StateVector::zeros(), |(lin_x, _)| qp.terminal_qv + lin_x[n]);
+        // Each column's value-function gradient; its backward pass starts at its stage, since
+        // nothing above it carries a linear term.
+        let mut col_p = [StateVector::zeros(); MAX_COLUMNS];
+        for (row, cp) in rows.iter().zip(col_p.iter_mut()) {
+            if row.stage >= n {
+                *cp = row.lin_x;
             }
         }
-        x[0] = qp.x0;
+        for k in (0..n).rev() {
+            let dynamics = &qp.dynamics[k];
+            let chol = &self.chol[k];
+            let (rows_k, dt) = (&self.sweep_rows[k], dynamics.dt);
+            if let Some((lin_x, lin_u)) = main {
+                let cost = &qp.cost[k];
+                let pc = (self.p_c[k] + p).data.0[0];
+                let hu = cost.rv + lin_u[k] + InputVector::from(rows_k.bt_mul(dt, &pc));
+                let mut d = hu;
+                chol.solve(&mut d);
+                u[k] = -d;
+                if k > 0 {
+                    let mut next = (cost.qv + lin_x[k]).data.0[0];
+                    axpy(&mut next, 1.0, &rows_k.at_mul(dt, &pc));
+                    rows_k.add_gain_t_mul(&mut next, &hu.data.0[0]);
+                    p = StateVector::from(next);
+                }
+            }
+            for ((row, cp), cu) in rows.iter().zip(col_p.iter_mut()).zip(cu.iter_mut()) {
+                let cu = cu.as_mut().expect("one input column per row").as_mut();
+                let top = row.stage.min(n);
+                if k > top {
+                    cu[k] = InputVector::zeros();
+                    continue;
+                }
+                let mut hu = InputVector::from(rows_k.bt_mul(dt, &cp.data.0[0]));
+                if k == top {
+                    hu += row.lin_u;
+                }
+                let mut d = hu;
+                chol.solve(&mut d);
+                cu[k] = -d;
+                if k > 0 {
+                    let mut next = rows_k.at_mul(dt, &cp.data.0[0]);
+                    if k == top {
+                        axpy(&mut next, 1.0, &row.lin_x.data.0[0]);
+                    }
+                    rows_k.add_gain_t_mul(&mut next, &hu.data.0[0]);
+                    *cp = StateVector::from(next);
+                }
+            }
+        }
+        if main.is_some() {
+            x[0] = qp.x0;
+        }
+        for c in cx.iter_mut().take(m) {
+            c.as_mut().expect("one state column per row").as_mut()[0] = StateVector::zeros();
+        }
         for k in 0..n {
-            let uk = mat_vec::mul(&self.gain[k], &x[k]) + self.feedforward[k];
-            u[k] = uk;
-            x[k + 1] = qp.dynamics[k].apply(&x[k], &uk);
+            let (dynamics, gain) = (&qp.dynamics[k], &self.gain[k]);
+            if main.is_some() {
+                let uk = mat_vec::mul(gain, &x[k]) + u[k];
+                u[k] = uk;
+                x[k + 1] = dynamics.apply(&x[k], &uk);
+            }
+            for (cx, cu) in cx.iter_mut().zip(cu.iter_mut()).take(m) {
+                let (cx, cu) = (
+                    cx.as_mut().expect("one state column per row").as_mut(),
+                    cu.as_mut().expect("one input column per row").as_mut(),
+                );
+                let uk = mat_vec::mul(gain, &cx[k]) + cu[k];
+                cu[k] = uk;
+                cx[k + 1] = dynamics.apply_linear(&cx[k], &uk);
+            }
         }
     }
 }
 
-impl Riccati {
-    /// Solves the homogeneous part of the factorised problem for one constraint row: x_0 = 0,
-    /// no affine dynamics term and none of the QP's own linear terms, only `lin_x` on x_`stage`
-    /// and `lin_u` on u_`stage` (zero for `stage` = N). Writes the minimiser −G·c, with G the
-    /// dynamics-constrained inverse of the factorised Hessian (a low-rank correction's column);
-    /// the backward pass starts at `stage`, since nothing above it carries a linear term.
-    #[inline(always)]
-    pub fn solve_homogeneous(
-        &mut self,
-        qp: &StageQp,
-        stage: usize,
-        lin_x: &StateVector,
-        lin_u: &InputVector,
-        x: &mut [StateVector],
-        u: &mut [InputVector],
-    ) {
-        let n = qp.stages();
-        let top = stage.min(n);
-        let mut p = if top == n {
-            *lin_x
-        } else {
-            StateVector::zeros()
-        };
-        for k in (0..n).rev() {
-            if k > top {
-                self.feedforward[k] = InputVector::zeros();
-                continue;
-            }
-            let dynamics = &qp.dynamics[k];
-            let mut hu = dynamics.bt_mul(&p);
-            if k == top {
-                hu += lin_u;
-            }
-            let mut d = hu;
-            self.chol[k].solve(&mut d);
-            self.feedforward[k] = -d;
-            if k > 0 {
-                let mut hx = dynamics.at_mul(&p);
-                if k == top {
-                    hx += lin_x;
-                }
-                p = hx + mat_vec::tr_mul(&self.gain[k], &hu);
-            }
-        }
-        x[0] = StateVector::zeros();
-        for k in 0..n {
-            let uk = mat_vec::mul(&self.gain[k], &x[k]) + self.feedforward[k];
-            u[k] = uk;
-            x[k + 1] = qp.dynamics[k].apply_linear(&x[k], &uk);
-        }
-    }
+/// Most homogeneous solves one sweep of [`Riccati::solve_with_columns`] carries.
+pub const MAX_COLUMNS: usize = 16;
+
+/// A constraint row c as the linear terms of a homogeneous solve: its parts on x and u of
+/// its stage.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RowTerms {
+    /// The row's stage k (0..=N).
+    pub stage: usize,
+    /// The row's part on x_k.
+    pub lin_x: StateVector,
+    /// The row's part on u_k (ignored for k = N).
+    pub lin_u: InputVector,
 }
 
 /// Largest stationarity residual (∞-norm over the input gradients) of (x, u) for the QP's cost
