@@ -633,6 +633,61 @@ impl AlmSolver {
         true
     }
 
+    /// The multiplier update λ_i ← μ_i·(v_i − Π(v_i)) of every row, with QPALM's penalty rule
+    /// (μ_i grows by `penalty_growth`, up to its cap, where the residual fell by less than
+    /// `residual_decrease`); returns the primal residual max_i |c_i'w − Π(v_i)|. Per chunk of
+    /// rows, one branch-free pass (it vectorises: the residual in four lanes, the growth as
+    /// flags) and, for the rare chunk where a penalty grows, a second pass over its flags.
+    #[inline(always)]
+    fn update_multipliers(&mut self) -> f64 {
+        let st = &self.settings;
+        let (eps, decrease, growth) = (st.eps_abs, st.residual_decrease, st.penalty_growth);
+        let mut lanes = [0.0_f64; 4];
+        let mut grow = [false; ROW_CHUNK];
+        let m = self.cw.len();
+        let mut start = 0;
+        while start < m {
+            let end = (start + ROW_CHUNK).min(m);
+            let len = end - start;
+            let (cw, lo, hi) = (
+                &self.cw[start..end],
+                &self.lo[start..end],
+                &self.hi[start..end],
+            );
+            let mu = &self.mu[start..end];
+            let lambda = &mut self.lambda[start..end];
+            let q = &mut self.lambda_mu[start..end];
+            let prev = &mut self.residual_prev[start..end];
+            let mut any = false;
+            for i in 0..len {
+                let c = cw[i];
+                let v = c + q[i];
+                let p = project(v, lo[i], hi[i]);
+                let r = (c - p).abs();
+                let d = v - p;
+                lambda[i] = mu[i] * d;
+                let lane = &mut lanes[i % 4];
+                *lane = if r > *lane { r } else { *lane };
+                let g = (r > eps) & (r > decrease * prev[i]);
+                grow[i] = g;
+                any |= g;
+                // λ/μ = v − Π(v) for an unchanged penalty (no division).
+                q[i] = d;
+                prev[i] = r;
+            }
+            if any {
+                let mu = &mut self.mu[start..end];
+                let cap = &self.mu_max[start..end];
+                for i in (0..len).filter(|&i| grow[i]) {
+                    mu[i] = (mu[i] * growth).min(cap[i]);
+                    q[i] = lambda[i] / mu[i];
+                }
+            }
+            start = end;
+        }
+        lanes.iter().fold(0.0, |a, &b| a.max(b))
+    }
+
     /// The multipliers back into the solution (zero on rows without a finite bound).
     #[inline(always)]
     fn store_duals(&self, sol: &mut QpSolution) {
@@ -833,30 +888,7 @@ impl AlmSolver {
             }
             // Multiplier update and the primal residual.
             outer += 1;
-            let mut residual: f64 = 0.0;
-            for ((((mu, &c), l), (q, prev)), ((&lo, &hi), &cap)) in self
-                .mu
-                .iter_mut()
-                .zip(&self.cw)
-                .zip(self.lambda.iter_mut())
-                .zip(self.lambda_mu.iter_mut().zip(self.residual_prev.iter_mut()))
-                .zip(self.lo.iter().zip(&self.hi).zip(&self.mu_max))
-            {
-                let v = c + *q;
-                let p = project(v, lo, hi);
-                let r = (c - p).abs();
-                let d = v - p;
-                *l = *mu * d;
-                residual = residual.max(r);
-                // Branch-free (the pass vectorises): both outcomes are computed, one is kept.
-                let grow = (r > st.eps_abs) & (r > st.residual_decrease * *prev);
-                let grown = (*mu * st.penalty_growth).min(cap);
-                let q_grown = *l / grown;
-                *mu = if grow { grown } else { *mu };
-                // λ/μ = v − Π(v) for an unchanged penalty (no division).
-                *q = if grow { q_grown } else { d };
-                *prev = r;
-            }
+            let residual = self.update_multipliers();
             report.primal_residual = residual;
             if residual <= st.eps_abs {
                 self.store_duals(sol);
