@@ -407,7 +407,8 @@ impl AlmSolver {
             .scatter_linear(qp, rows, &mut self.lin_x, &mut self.lin_u);
     }
 
-    /// d'H_f d of the cost's Hessian for the step d = (xt − x, ut − u) (d_x0 = 0).
+    /// d'H_f d of the cost's Hessian for the step d = (xt − x, ut − u) (d_x0 = 0), from the
+    /// stage costs' factors where they have them ([`crate::qp::StageCost::factor`]).
     #[inline(always)]
     fn curvature(&self, qp: &StageQp, sol: &QpSolution) -> f64 {
         let n = qp.stages();
@@ -415,6 +416,16 @@ impl AlmSolver {
         for k in 0..n {
             let cost = &qp.cost[k];
             let du = self.ut[k] - sol.u[k];
+            if let Some(f) = &cost.factor {
+                // d_x0 = 0.
+                let dx = if k > 0 {
+                    self.xt[k] - sol.x[k]
+                } else {
+                    StateVector::zeros()
+                };
+                c += f.curvature(&dx, &du);
+                continue;
+            }
             c += dot(&du.data.0[0], &mat_vec::mul(&cost.r, &du).data.0[0]);
             if k > 0 {
                 let dx = self.xt[k] - sol.x[k];

@@ -50,6 +50,46 @@ pub struct StageCost {
     pub qv: StateVector,
     /// Linear term on u_k.
     pub rv: InputVector,
+    /// The same Hessian in factored form, where its builder knows one (see [`CostFactor`]);
+    /// `None` for a cost given by its matrices only. When present it describes q, s and r
+    /// exactly (up to rounding), so solvers may use it for products with the Hessian.
+    pub factor: Option<CostFactor>,
+}
+
+/// A stage Hessian as a low-rank part plus diagonals: Q = Z'Z + diag(q_diag), S = Z'V,
+/// R = V'V + diag(r_diag), with Z (NY×NX) and V (NY×NU) stored by rows (the weighted output
+/// rows of eq. (8) with the OM output (14)). d'Hd for d = (dx, du) is then
+/// ‖Z dx + V du‖² + Σ q_diag dx² + Σ r_diag du²: NY dot products instead of dense products.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CostFactor {
+    /// Rows of Z.
+    pub z: [[f64; NX]; NY],
+    /// Rows of V.
+    pub v: [[f64; NU]; NY],
+    /// Diagonal added to Z'Z.
+    pub q_diag: StateVector,
+    /// Diagonal added to V'V.
+    pub r_diag: InputVector,
+}
+
+impl CostFactor {
+    /// d'Hd for d = (dx, du), from the factors (see the type's docs).
+    #[inline(always)]
+    pub fn curvature(&self, dx: &StateVector, du: &InputVector) -> f64 {
+        let (dx, du) = (&dx.data.0[0], &du.data.0[0]);
+        let mut c = 0.0;
+        for (z, v) in self.z.iter().zip(&self.v) {
+            let y = mat_vec::dot(z, dx) + mat_vec::dot(v, du);
+            c += y * y;
+        }
+        for (&w, &d) in self.q_diag.iter().zip(dx) {
+            c += w * d * d;
+        }
+        for (&w, &d) in self.r_diag.iter().zip(du) {
+            c += w * d * d;
+        }
+        c
+    }
 }
 
 /// Dynamics of stage k: the exact double integrator of step `dt` for [q, q̇] (q⁺ = q + dt q̇ +
@@ -220,6 +260,7 @@ impl StageQp {
             r: InputMatrix::identity(),
             qv: StateVector::zeros(),
             rv: InputVector::zeros(),
+            factor: None,
         };
         let dynamics = StageDynamics {
             dt: 1.0,

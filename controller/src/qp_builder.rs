@@ -9,7 +9,7 @@ use crate::dims::*;
 use crate::grid::TimeGrid;
 use crate::oscillation_model::DiscreteOm;
 use crate::output_model::OutputJacobians;
-use crate::qp::{BrakeRow, StageQp};
+use crate::qp::{BrakeRow, CostFactor, StageQp};
 use crate::riccati::axpy;
 
 /// Constant data derived once from the configuration.
@@ -232,6 +232,12 @@ impl QpBuilder {
             for i in 0..NU {
                 c.r[(i, i)] += w2 * self.wu[i];
             }
+            c.factor = Some(CostFactor {
+                z,
+                v,
+                q_diag: self.wx * w2,
+                r_diag: self.wu * w2,
+            });
             qp.u_lo[k] = -self.u_max;
             qp.u_hi[k] = self.u_max;
         }
@@ -264,6 +270,9 @@ impl QpBuilder {
             for i in 0..NU {
                 c.r[(i, i)] += w2;
                 c.rv[i] -= w2 * u[i];
+            }
+            if let Some(f) = c.factor.as_mut() {
+                f.r_diag.add_scalar_mut(w2);
             }
         }
     }

@@ -105,3 +105,43 @@ fn linearisation_damping_adds_the_weighted_input_deviation_to_the_objective() {
         assert!((dr[(0, 1)]).abs() == 0.0, "stage {k}: off-diagonal change");
     }
 }
+
+#[test]
+fn the_cost_factor_gives_each_stages_curvature_as_the_dense_hessian_does() {
+    // The factored Hessian (Z, V and the diagonals) must describe the same Q, S and R, also
+    // after the linearisation damping: d'Hd from the dense matrices against the factor's for
+    // directions with every component in play.
+    let config = common::config_with_horizon(30);
+    let builder = QpBuilder::new(&config);
+    let p = common::random_problem(&config, 4, 3.0);
+    let n = p.lin.len();
+    let mut qp = StageQp::zeros(n);
+    builder.build(&mut qp, &p.x0, &p.lin, &p.reference);
+    let u_lin = vec![InputVector::repeat(0.3); n];
+    let mut damped = qp.clone();
+    builder.damp_linearisation(&mut damped, &u_lin, 0.2);
+    for q in [&qp, &damped] {
+        for (k, c) in q.cost.iter().enumerate() {
+            let f = c
+                .factor
+                .as_ref()
+                .expect("the builder factors every stage cost");
+            let dx = StateVector::from_fn(|i, _| ((k * 3 + i * 7) % 9) as f64 * 0.2 - 0.8);
+            let du = InputVector::from_fn(|i, _| ((k + i * 5) % 7) as f64 * 0.3 - 0.9);
+            let dense = dx.dot(&(c.q * dx)) + 2.0 * dx.dot(&(c.s * du)) + du.dot(&(c.r * du));
+            let factored = f.curvature(&dx, &du);
+            assert!(dense > 0.0);
+            assert!(
+                (factored - dense).abs() <= 1e-12 * dense,
+                "stage {k}: factor {factored} against dense {dense}"
+            );
+        }
+    }
+    // The damping shows in the factor's input diagonal.
+    let (plain_r, damped_r) = (
+        &qp.cost[3].factor.as_ref().unwrap().r_diag,
+        &damped.cost[3].factor.as_ref().unwrap().r_diag,
+    );
+    let added = 2.0 * builder.grid.weight[3] * 0.2;
+    assert!(((damped_r - plain_r).amax() - added).abs() <= 1e-12 * added);
+}
