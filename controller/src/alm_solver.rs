@@ -446,27 +446,50 @@ impl AlmSolver {
     #[inline(always)]
     fn collect_line_rows(&mut self, tau_max: f64, mut g: f64) -> f64 {
         self.line_rows.clear();
-        for (((((&c, &cn), &q), &mu), &a), (&lo, &hi)) in self
-            .cw
-            .iter()
-            .zip(&self.cw_newton)
-            .zip(&self.lambda_mu)
-            .zip(&self.mu)
-            .zip(&self.active)
-            .zip(self.lo.iter().zip(&self.hi))
-        {
-            let s = cn - c;
-            let v0 = c + q;
-            if a != 0 {
-                let e = v0 - project(v0, lo, hi);
-                g -= mu * s * (s + e);
+        let m = self.cw.len();
+        let mut start = 0;
+        while start < m {
+            let end = (start + ROW_CHUNK).min(m);
+            let (cw, cn) = (&self.cw[start..end], &self.cw_newton[start..end]);
+            let (q, lo, hi) = (
+                &self.lambda_mu[start..end],
+                &self.lo[start..end],
+                &self.hi[start..end],
+            );
+            // Branch-free over the chunk (it vectorises): whether any row is outside its box at
+            // either end. Active rows are outside at τ = 0, so a chunk without such a row adds
+            // nothing to g either, and the sum runs over the rows in their order as before.
+            let mut outside = false;
+            for ((&c, &cn), (&q, (&lo, &hi))) in
+                cw.iter().zip(cn).zip(q.iter().zip(lo.iter().zip(hi)))
+            {
+                let v0 = c + q;
+                let v1 = v0 + tau_max * (cn - c);
+                // Non-short-circuit (NaN counts as outside).
+                outside |= !((v0 >= lo) & (v0 <= hi) & (v1 >= lo) & (v1 <= hi));
             }
-            let v1 = v0 + tau_max * s;
-            // Non-short-circuit: one branch per row, not four (NaN counts as outside).
-            let inside = (v0 >= lo) & (v0 <= hi) & (v1 >= lo) & (v1 <= hi);
-            if !inside {
-                self.line_rows.push([v0, s, lo, hi, mu]);
+            if outside {
+                let (mu, active) = (&self.mu[start..end], &self.active[start..end]);
+                for (((&c, &cn), (&q, &mu)), (&a, (&lo, &hi))) in cw
+                    .iter()
+                    .zip(cn)
+                    .zip(q.iter().zip(mu))
+                    .zip(active.iter().zip(lo.iter().zip(hi)))
+                {
+                    let s = cn - c;
+                    let v0 = c + q;
+                    if a != 0 {
+                        let e = v0 - project(v0, lo, hi);
+                        g -= mu * s * (s + e);
+                    }
+                    let v1 = v0 + tau_max * s;
+                    let inside = (v0 >= lo) & (v0 <= hi) & (v1 >= lo) & (v1 <= hi);
+                    if !inside {
+                        self.line_rows.push([v0, s, lo, hi, mu]);
+                    }
+                }
             }
+            start = end;
         }
         g
     }
