@@ -86,9 +86,9 @@ impl RowLayout {
         }
     }
 
-    /// The bounds of every row; false if a pair is inverted or not a number (an empty box).
+    /// The bounds of every row (not checked: see [`check_bounds`]).
     #[inline(always)]
-    pub fn bounds(&self, qp: &StageQp, lo: &mut [f64], hi: &mut [f64]) -> bool {
+    pub fn bounds(&self, qp: &StageQp, lo: &mut [f64], hi: &mut [f64]) {
         let (s, b) = (self.state_start(), self.brake_start());
         for k in 0..self.n {
             lo[k * NU..(k + 1) * NU].copy_from_slice(qp.u_lo[k].as_slice());
@@ -105,8 +105,6 @@ impl RowLayout {
                 hi[o + j] = row.upper;
             }
         }
-        // `!(lo <= hi)` also rejects NaN bounds.
-        lo.iter().zip(hi.iter()).all(|(l, h)| l <= h)
     }
 
     /// c'w of every row at (x, u).
@@ -159,7 +157,8 @@ impl RowLayout {
         }
     }
 
-    /// The multipliers of `sol` in row order (non-finite entries as 0).
+    /// The multipliers of `sol` in row order (non-finite entries as they are: see
+    /// [`AlmSolver`](crate::alm_solver::AlmSolver)'s row set-up, which zeroes them).
     #[inline(always)]
     pub fn gather_duals(&self, sol: &QpSolution, out: &mut [f64]) {
         let (s, b) = (self.state_start(), self.brake_start());
@@ -171,11 +170,6 @@ impl RowLayout {
             out[o..o + NX].copy_from_slice(sol.dual_x[k].as_slice());
             let o = b + (k - 1) * NB;
             out[o..o + NB].copy_from_slice(sol.dual_brake[k].as_slice());
-        }
-        for v in out.iter_mut() {
-            if !v.is_finite() {
-                *v = 0.0;
-            }
         }
     }
 
@@ -247,6 +241,26 @@ impl RowLayout {
             lin_x[k] = lx;
         }
     }
+}
+
+/// Whether every bound pair is ordered (`lo ≤ hi`; false for an inverted or NaN pair: an empty
+/// box), and whether the bounds equal `(was_lo, was_hi)`, in one branch-free pass.
+#[inline(always)]
+pub(crate) fn check_bounds(lo: &[f64], hi: &[f64], was_lo: &[f64], was_hi: &[f64]) -> (bool, bool) {
+    let same_len = was_lo.len() == lo.len() && was_hi.len() == hi.len();
+    let (mut ordered, mut same) = (true, same_len);
+    if same_len {
+        for ((&l, &h), (&wl, &wh)) in lo.iter().zip(hi).zip(was_lo.iter().zip(was_hi)) {
+            // `!(lo <= hi)` also rejects NaN bounds.
+            ordered &= l <= h;
+            same &= (l == wl) & (h == wh);
+        }
+    } else {
+        for (&l, &h) in lo.iter().zip(hi) {
+            ordered &= l <= h;
+        }
+    }
+    (ordered, same)
 }
 
 /// The per-row arrays that [`RowLayout::scatter_linear`] reads.

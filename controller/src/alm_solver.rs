@@ -24,7 +24,7 @@ use nalgebra::{SMatrix, SVector};
 
 // Row equilibration shared with ADMM (every row here has a finite bound, so never 0).
 use crate::admm_solver::row_weight;
-use crate::alm_rows::{RowArrays, RowLayout};
+use crate::alm_rows::{check_bounds, RowArrays, RowLayout};
 use crate::clock::Clock;
 use crate::dims::*;
 use crate::mat_vec::{self, dot};
@@ -270,9 +270,10 @@ impl AlmSolver {
         ] {
             v.resize(m, 0.0);
         }
-        let ok = self.layout.bounds(qp, &mut self.lo, &mut self.hi);
+        self.layout.bounds(qp, &mut self.lo, &mut self.hi);
+        let (ok, same) = check_bounds(&self.lo, &self.hi, &self.initial_lo, &self.initial_hi);
         // The initial penalties depend only on the bounds, which rarely change between cycles.
-        if self.mu_initial.len() != m || self.initial_lo != self.lo || self.initial_hi != self.hi {
+        if !same {
             self.mu_initial.resize(m, 0.0);
             self.mu_max.resize(m, 0.0);
             let mu_cap = self.settings.penalty_max;
@@ -291,23 +292,33 @@ impl AlmSolver {
             self.initial_lo.clone_from(&self.lo);
             self.initial_hi.clone_from(&self.hi);
         }
-        self.mu.copy_from_slice(&self.mu_initial);
         self.layout.gather_duals(sol, &mut self.lambda);
-        self.update_lambda_mu();
+        self.residual_prev.resize(m, 0.0);
         self.active.resize(m, 0);
-        self.shift_factored.fill(0.0);
-        self.column_rows.clear();
-        self.residual_prev.clear();
-        self.residual_prev.resize(m, f64::INFINITY);
-        ok
-    }
-
-    /// λ/μ of every row after a change of the multipliers or penalties.
-    #[inline(always)]
-    fn update_lambda_mu(&mut self) {
-        for ((q, &l), &mu) in self.lambda_mu.iter_mut().zip(&self.lambda).zip(&self.mu) {
-            *q = l / mu;
+        // One pass: initial penalties, finite warm-start multipliers (others as 0), λ/μ, no
+        // Hessian term factorised yet, no residual yet.
+        for ((((mu, &mu0), l), q), (f, prev)) in self
+            .mu
+            .iter_mut()
+            .zip(&self.mu_initial)
+            .zip(self.lambda.iter_mut())
+            .zip(self.lambda_mu.iter_mut())
+            .zip(
+                self.shift_factored
+                    .iter_mut()
+                    .zip(self.residual_prev.iter_mut()),
+            )
+        {
+            *mu = mu0;
+            if !l.is_finite() {
+                *l = 0.0;
+            }
+            *q = *l / mu0;
+            *f = 0.0;
+            *prev = f64::INFINITY;
         }
+        self.column_rows.clear();
+        ok
     }
 
     /// The active pattern at c'w = `cw` for the current multipliers and, in the same pass, the
