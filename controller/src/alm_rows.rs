@@ -218,10 +218,17 @@ impl RowLayout {
         lin_u: &mut [InputVector],
     ) {
         let (s, b) = (self.state_start(), self.brake_start());
-        let coef = |r: usize| match rows.active[r] {
-            1 => rows.lambda[r] - rows.mu[r] * rows.hi[r],
-            -1 => rows.lambda[r] - rows.mu[r] * rows.lo[r],
-            _ => 0.0,
+        // A select, not a branch (the per-stage loops vectorise); an inactive row's bounds may
+        // be infinite, so its term is chosen away, never multiplied by zero.
+        let coef = |r: usize| {
+            let a = rows.active[r];
+            let bound = if a > 0 { rows.hi[r] } else { rows.lo[r] };
+            let c = rows.lambda[r] - rows.mu[r] * bound;
+            if a != 0 {
+                c
+            } else {
+                0.0
+            }
         };
         lin_x[0] = StateVector::zeros();
         for k in 0..self.n {
@@ -231,6 +238,11 @@ impl RowLayout {
             let o = s + (k - 1) * NX;
             let mut lx = StateVector::from_fn(|i, _| coef(o + i));
             let o = b + (k - 1) * NB;
+            // Most states have no active braking row: one vectorised test skips them.
+            if rows.active[o..o + NB].iter().fold(0, |any, &a| any | a) == 0 {
+                lin_x[k] = lx;
+                continue;
+            }
             for (j, row) in qp.state[k].brake.iter().enumerate() {
                 if rows.active[o + j] != 0 {
                     let c = coef(o + j);
