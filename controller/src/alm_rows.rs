@@ -16,7 +16,7 @@ use nalgebra::SVector;
 
 use crate::dims::*;
 use crate::qp::{QpSolution, StageQp};
-use crate::riccati::HessianShift;
+use crate::riccati::{HessianShift, RowTerms};
 
 /// Which constraint a row is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -86,9 +86,9 @@ impl RowLayout {
         }
     }
 
-    /// The bounds of every row; false if a pair is inverted or not a number (an empty box).
+    /// The bounds of every row (not checked: see [`check_bounds`]).
     #[inline(always)]
-    pub fn bounds(&self, qp: &StageQp, lo: &mut [f64], hi: &mut [f64]) -> bool {
+    pub fn bounds(&self, qp: &StageQp, lo: &mut [f64], hi: &mut [f64]) {
         let (s, b) = (self.state_start(), self.brake_start());
         for k in 0..self.n {
             lo[k * NU..(k + 1) * NU].copy_from_slice(qp.u_lo[k].as_slice());
@@ -105,8 +105,6 @@ impl RowLayout {
                 hi[o + j] = row.upper;
             }
         }
-        // `!(lo <= hi)` also rejects NaN bounds.
-        lo.iter().zip(hi.iter()).all(|(l, h)| l <= h)
     }
 
     /// c'w of every row at (x, u).
@@ -140,7 +138,7 @@ impl RowLayout {
 
     /// Row `r` as linear terms: its stage k and c_r's parts on x_k and on u_k.
     #[inline(always)]
-    pub fn row_terms(&self, qp: &StageQp, r: usize) -> (usize, StateVector, InputVector) {
+    pub fn row_terms(&self, qp: &StageQp, r: usize) -> RowTerms {
         let row = self.decode(r);
         let (mut x, mut u) = (StateVector::zeros(), InputVector::zeros());
         match row.kind {
@@ -152,10 +150,15 @@ impl RowLayout {
                 x[IV + b.axis] += b.coef_v;
             }
         }
-        (row.stage, x, u)
+        RowTerms {
+            stage: row.stage,
+            lin_x: x,
+            lin_u: u,
+        }
     }
 
-    /// The multipliers of `sol` in row order (non-finite entries as 0).
+    /// The multipliers of `sol` in row order (non-finite entries as they are: see
+    /// [`AlmSolver`](crate::alm_solver::AlmSolver)'s row set-up, which zeroes them).
     #[inline(always)]
     pub fn gather_duals(&self, sol: &QpSolution, out: &mut [f64]) {
         let (s, b) = (self.state_start(), self.brake_start());
@@ -167,11 +170,6 @@ impl RowLayout {
             out[o..o + NX].copy_from_slice(sol.dual_x[k].as_slice());
             let o = b + (k - 1) * NB;
             out[o..o + NB].copy_from_slice(sol.dual_brake[k].as_slice());
-        }
-        for v in out.iter_mut() {
-            if !v.is_finite() {
-                *v = 0.0;
-            }
         }
     }
 
@@ -220,10 +218,17 @@ impl RowLayout {
         lin_u: &mut [InputVector],
     ) {
         let (s, b) = (self.state_start(), self.brake_start());
-        let coef = |r: usize| match rows.active[r] {
-            1 => rows.lambda[r] - rows.mu[r] * rows.hi[r],
-            -1 => rows.lambda[r] - rows.mu[r] * rows.lo[r],
-            _ => 0.0,
+        // A select, not a branch (the per-stage loops vectorise); an inactive row's bounds may
+        // be infinite, so its term is chosen away, never multiplied by zero.
+        let coef = |r: usize| {
+            let a = rows.active[r];
+            let bound = if a > 0 { rows.hi[r] } else { rows.lo[r] };
+            let c = rows.lambda[r] - rows.mu[r] * bound;
+            if a != 0 {
+                c
+            } else {
+                0.0
+            }
         };
         lin_x[0] = StateVector::zeros();
         for k in 0..self.n {
@@ -233,6 +238,11 @@ impl RowLayout {
             let o = s + (k - 1) * NX;
             let mut lx = StateVector::from_fn(|i, _| coef(o + i));
             let o = b + (k - 1) * NB;
+            // Most states have no active braking row: one vectorised test skips them.
+            if rows.active[o..o + NB].iter().fold(0, |any, &a| any | a) == 0 {
+                lin_x[k] = lx;
+                continue;
+            }
             for (j, row) in qp.state[k].brake.iter().enumerate() {
                 if rows.active[o + j] != 0 {
                     let c = coef(o + j);
@@ -243,6 +253,26 @@ impl RowLayout {
             lin_x[k] = lx;
         }
     }
+}
+
+/// Whether every bound pair is ordered (`lo ≤ hi`; false for an inverted or NaN pair: an empty
+/// box), and whether the bounds equal `(was_lo, was_hi)`, in one branch-free pass.
+#[inline(always)]
+pub(crate) fn check_bounds(lo: &[f64], hi: &[f64], was_lo: &[f64], was_hi: &[f64]) -> (bool, bool) {
+    let same_len = was_lo.len() == lo.len() && was_hi.len() == hi.len();
+    let (mut ordered, mut same) = (true, same_len);
+    if same_len {
+        for ((&l, &h), (&wl, &wh)) in lo.iter().zip(hi).zip(was_lo.iter().zip(was_hi)) {
+            // `!(lo <= hi)` also rejects NaN bounds.
+            ordered &= l <= h;
+            same &= (l == wl) & (h == wh);
+        }
+    } else {
+        for (&l, &h) in lo.iter().zip(hi) {
+            ordered &= l <= h;
+        }
+    }
+    (ordered, same)
 }
 
 /// The per-row arrays that [`RowLayout::scatter_linear`] reads.

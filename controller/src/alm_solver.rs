@@ -24,12 +24,12 @@ use nalgebra::{SMatrix, SVector};
 
 // Row equilibration shared with ADMM (every row here has a finite bound, so never 0).
 use crate::admm_solver::row_weight;
-use crate::alm_rows::{RowArrays, RowLayout};
+use crate::alm_rows::{check_bounds, RowArrays, RowLayout};
 use crate::clock::Clock;
 use crate::dims::*;
 use crate::mat_vec::{self, dot};
 use crate::qp::{QpSolution, StageQp};
-use crate::riccati::{HessianShift, Riccati};
+use crate::riccati::{HessianShift, Riccati, RowTerms, MAX_COLUMNS};
 use crate::solver::{SolveReport, SolveStatus, SolveTimer, TimedQpSolver};
 use crate::wall_time::RecentWallTime;
 
@@ -95,6 +95,8 @@ impl AlmSettings {
 /// Most rows by which the current model may differ from the factorised one (the rank of the
 /// Woodbury correction) before the Hessian is factorised again.
 pub const MAX_CORRECTIONS: usize = 12;
+// Every new column of a step fits in the step's one sweep.
+const _: () = assert!(MAX_CORRECTIONS <= MAX_COLUMNS);
 
 /// The first bracket of the line search: τ ∈ [0, 4] (the Newton point is τ = 1).
 const LINE_SEARCH_START_MAX: f64 = 4.0;
@@ -102,6 +104,19 @@ const LINE_SEARCH_START_MAX: f64 = 4.0;
 /// Rows per chunk of the per-row passes that look for a rare event (a changed row): each chunk
 /// is one branch-free pass, checked once.
 const ROW_CHUNK: usize = 256;
+
+/// v clamped to [lo, hi] (lo ≤ hi, checked when the rows are collected): `f64::clamp` without
+/// its assertion, so the per-row passes stay branch-free.
+#[inline(always)]
+fn project(v: f64, lo: f64, hi: f64) -> f64 {
+    if v < lo {
+        lo
+    } else if v > hi {
+        hi
+    } else {
+        v
+    }
+}
 
 /// −1 below the lower bound, +1 above the upper bound, 0 inside.
 #[inline]
@@ -125,8 +140,10 @@ pub struct AlmSolver {
     lambda: Vec<f64>,
     /// λ_i/μ_i (changes only with the multipliers and penalties).
     lambda_mu: Vec<f64>,
-    /// Initial penalties of the rows, for the bounds they were computed from.
+    /// Initial penalties of the rows, and their caps (`penalty_max`·weight), for the bounds
+    /// they were computed from.
     mu_initial: Vec<f64>,
+    mu_max: Vec<f64>,
     initial_lo: Vec<f64>,
     initial_hi: Vec<f64>,
     /// c_i'w at the current iterate.
@@ -145,6 +162,8 @@ pub struct AlmSolver {
     /// Correction columns w_j = −G c_j for rows j (`column_rows`), valid for the current
     /// factorisation.
     column_rows: Vec<usize>,
+    /// Linear terms of the rows whose columns the next sweep computes.
+    new_rows: Vec<RowTerms>,
     column_x: Vec<Vec<StateVector>>,
     column_u: Vec<Vec<InputVector>>,
     /// Last outer iteration's residual per row (for the penalty update).
@@ -186,6 +205,7 @@ impl AlmSolver {
             lambda: Vec::new(),
             lambda_mu: Vec::new(),
             mu_initial: Vec::new(),
+            mu_max: Vec::new(),
             initial_lo: Vec::new(),
             initial_hi: Vec::new(),
             cw: Vec::new(),
@@ -195,6 +215,7 @@ impl AlmSolver {
             changed: Vec::with_capacity(MAX_CORRECTIONS + 1),
             changes_fit: true,
             column_rows: Vec::with_capacity(MAX_CORRECTIONS),
+            new_rows: Vec::with_capacity(MAX_CORRECTIONS),
             column_x: Vec::new(),
             column_u: Vec::new(),
             residual_prev: Vec::new(),
@@ -249,35 +270,55 @@ impl AlmSolver {
         ] {
             v.resize(m, 0.0);
         }
-        let ok = self.layout.bounds(qp, &mut self.lo, &mut self.hi);
+        self.layout.bounds(qp, &mut self.lo, &mut self.hi);
+        let (ok, same) = check_bounds(&self.lo, &self.hi, &self.initial_lo, &self.initial_hi);
         // The initial penalties depend only on the bounds, which rarely change between cycles.
-        if self.mu_initial.len() != m || self.initial_lo != self.lo || self.initial_hi != self.hi {
+        if !same {
             self.mu_initial.resize(m, 0.0);
-            for ((mu, &lo), &hi) in self.mu_initial.iter_mut().zip(&self.lo).zip(&self.hi) {
+            self.mu_max.resize(m, 0.0);
+            let mu_cap = self.settings.penalty_max;
+            for (((mu, cap), &lo), &hi) in self
+                .mu_initial
+                .iter_mut()
+                .zip(self.mu_max.iter_mut())
+                .zip(&self.lo)
+                .zip(&self.hi)
+            {
                 // A row without a finite bound is inert; any positive μ keeps λ/μ defined.
                 let w = row_weight(lo, hi);
                 *mu = if w > 0.0 { mu0 * w } else { 1.0 };
+                *cap = mu_cap * w;
             }
             self.initial_lo.clone_from(&self.lo);
             self.initial_hi.clone_from(&self.hi);
         }
-        self.mu.copy_from_slice(&self.mu_initial);
         self.layout.gather_duals(sol, &mut self.lambda);
-        self.update_lambda_mu();
+        self.residual_prev.resize(m, 0.0);
         self.active.resize(m, 0);
-        self.shift_factored.fill(0.0);
-        self.column_rows.clear();
-        self.residual_prev.clear();
-        self.residual_prev.resize(m, f64::INFINITY);
-        ok
-    }
-
-    /// λ/μ of every row after a change of the multipliers or penalties.
-    #[inline(always)]
-    fn update_lambda_mu(&mut self) {
-        for ((q, &l), &mu) in self.lambda_mu.iter_mut().zip(&self.lambda).zip(&self.mu) {
-            *q = l / mu;
+        // One pass: initial penalties, finite warm-start multipliers (others as 0), λ/μ, no
+        // Hessian term factorised yet, no residual yet.
+        for ((((mu, &mu0), l), q), (f, prev)) in self
+            .mu
+            .iter_mut()
+            .zip(&self.mu_initial)
+            .zip(self.lambda.iter_mut())
+            .zip(self.lambda_mu.iter_mut())
+            .zip(
+                self.shift_factored
+                    .iter_mut()
+                    .zip(self.residual_prev.iter_mut()),
+            )
+        {
+            *mu = mu0;
+            if !l.is_finite() {
+                *l = 0.0;
+            }
+            *q = *l / mu0;
+            *f = 0.0;
+            *prev = f64::INFINITY;
         }
+        self.column_rows.clear();
+        ok
     }
 
     /// The active pattern at c'w = `cw` for the current multipliers and, in the same pass, the
@@ -377,7 +418,8 @@ impl AlmSolver {
             .scatter_linear(qp, rows, &mut self.lin_x, &mut self.lin_u);
     }
 
-    /// d'H_f d of the cost's Hessian for the step d = (xt − x, ut − u) (d_x0 = 0).
+    /// d'H_f d of the cost's Hessian for the step d = (xt − x, ut − u) (d_x0 = 0), from the
+    /// stage costs' factors where they have them ([`crate::qp::StageCost::factor`]).
     #[inline(always)]
     fn curvature(&self, qp: &StageQp, sol: &QpSolution) -> f64 {
         let n = qp.stages();
@@ -385,6 +427,16 @@ impl AlmSolver {
         for k in 0..n {
             let cost = &qp.cost[k];
             let du = self.ut[k] - sol.u[k];
+            if let Some(f) = &cost.factor {
+                // d_x0 = 0.
+                let dx = if k > 0 {
+                    self.xt[k] - sol.x[k]
+                } else {
+                    StateVector::zeros()
+                };
+                c += f.curvature(&dx, &du);
+                continue;
+            }
             c += dot(&du.data.0[0], &mat_vec::mul(&cost.r, &du).data.0[0]);
             if k > 0 {
                 let dx = self.xt[k] - sol.x[k];
@@ -405,27 +457,50 @@ impl AlmSolver {
     #[inline(always)]
     fn collect_line_rows(&mut self, tau_max: f64, mut g: f64) -> f64 {
         self.line_rows.clear();
-        for (((((&c, &cn), &q), &mu), &a), (&lo, &hi)) in self
-            .cw
-            .iter()
-            .zip(&self.cw_newton)
-            .zip(&self.lambda_mu)
-            .zip(&self.mu)
-            .zip(&self.active)
-            .zip(self.lo.iter().zip(&self.hi))
-        {
-            let s = cn - c;
-            let v0 = c + q;
-            if a != 0 {
-                let e = v0 - v0.clamp(lo, hi);
-                g -= mu * s * (s + e);
+        let m = self.cw.len();
+        let mut start = 0;
+        while start < m {
+            let end = (start + ROW_CHUNK).min(m);
+            let (cw, cn) = (&self.cw[start..end], &self.cw_newton[start..end]);
+            let (q, lo, hi) = (
+                &self.lambda_mu[start..end],
+                &self.lo[start..end],
+                &self.hi[start..end],
+            );
+            // Branch-free over the chunk (it vectorises): whether any row is outside its box at
+            // either end. Active rows are outside at τ = 0, so a chunk without such a row adds
+            // nothing to g either, and the sum runs over the rows in their order as before.
+            let mut outside = false;
+            for ((&c, &cn), (&q, (&lo, &hi))) in
+                cw.iter().zip(cn).zip(q.iter().zip(lo.iter().zip(hi)))
+            {
+                let v0 = c + q;
+                let v1 = v0 + tau_max * (cn - c);
+                // Non-short-circuit (NaN counts as outside).
+                outside |= !((v0 >= lo) & (v0 <= hi) & (v1 >= lo) & (v1 <= hi));
             }
-            let v1 = v0 + tau_max * s;
-            // Non-short-circuit: one branch per row, not four (NaN counts as outside).
-            let inside = (v0 >= lo) & (v0 <= hi) & (v1 >= lo) & (v1 <= hi);
-            if !inside {
-                self.line_rows.push([v0, s, lo, hi, mu]);
+            if outside {
+                let (mu, active) = (&self.mu[start..end], &self.active[start..end]);
+                for (((&c, &cn), (&q, &mu)), (&a, (&lo, &hi))) in cw
+                    .iter()
+                    .zip(cn)
+                    .zip(q.iter().zip(mu))
+                    .zip(active.iter().zip(lo.iter().zip(hi)))
+                {
+                    let s = cn - c;
+                    let v0 = c + q;
+                    if a != 0 {
+                        let e = v0 - project(v0, lo, hi);
+                        g -= mu * s * (s + e);
+                    }
+                    let v1 = v0 + tau_max * s;
+                    let inside = (v0 >= lo) & (v0 <= hi) & (v1 >= lo) & (v1 <= hi);
+                    if !inside {
+                        self.line_rows.push([v0, s, lo, hi, mu]);
+                    }
+                }
             }
+            start = end;
         }
         g
     }
@@ -438,7 +513,7 @@ impl AlmSolver {
         let (mut g, mut slope) = (g0 + tau * curv, curv);
         for &[v0, s, lo, hi, mu] in &self.line_rows {
             let v = v0 + tau * s;
-            let e = v - v.clamp(lo, hi);
+            let e = v - project(v, lo, hi);
             if e != 0.0 {
                 g += mu * s * e;
                 slope += mu * s * s;
@@ -530,29 +605,29 @@ impl AlmSolver {
         self.column_rows.truncate(keep);
     }
 
-    /// Ensures a correction column for every changed row (one homogeneous solve each).
+    /// Assigns a column slot to every changed row without a correction column and writes its
+    /// linear terms into `new_rows`; the new columns are the slots from the returned index on.
     #[inline(always)]
-    fn ensure_columns(&mut self, qp: &StageQp) {
+    fn plan_columns(&mut self, qp: &StageQp) -> usize {
+        self.new_rows.clear();
+        let fresh = |j: &usize, rows: &[usize]| !rows.contains(j);
+        let count = self
+            .changed
+            .iter()
+            .filter(|(j, _)| fresh(j, &self.column_rows))
+            .count();
+        if self.column_rows.len() + count > MAX_CORRECTIONS {
+            self.drop_unused_columns();
+        }
+        let first = self.column_rows.len();
         for c in 0..self.changed.len() {
             let j = self.changed[c].0;
-            if self.column_rows.contains(&j) {
-                continue;
+            if fresh(&j, &self.column_rows) {
+                self.new_rows.push(self.layout.row_terms(qp, j));
+                self.column_rows.push(j);
             }
-            if self.column_rows.len() == MAX_CORRECTIONS {
-                self.drop_unused_columns();
-            }
-            let slot = self.column_rows.len();
-            let (stage, lx, lu) = self.layout.row_terms(qp, j);
-            self.riccati.solve_homogeneous(
-                qp,
-                stage,
-                &lx,
-                &lu,
-                &mut self.column_x[slot],
-                &mut self.column_u[slot],
-            );
-            self.column_rows.push(j);
         }
+        first
     }
 
     /// Corrects the Newton point of the factorised model (in xt, ut) to the current model's:
@@ -601,6 +676,61 @@ impl AlmSolver {
             }
         }
         true
+    }
+
+    /// The multiplier update λ_i ← μ_i·(v_i − Π(v_i)) of every row, with QPALM's penalty rule
+    /// (μ_i grows by `penalty_growth`, up to its cap, where the residual fell by less than
+    /// `residual_decrease`); returns the primal residual max_i |c_i'w − Π(v_i)|. Per chunk of
+    /// rows, one branch-free pass (it vectorises: the residual in four lanes, the growth as
+    /// flags) and, for the rare chunk where a penalty grows, a second pass over its flags.
+    #[inline(always)]
+    fn update_multipliers(&mut self) -> f64 {
+        let st = &self.settings;
+        let (eps, decrease, growth) = (st.eps_abs, st.residual_decrease, st.penalty_growth);
+        let mut lanes = [0.0_f64; 4];
+        let mut grow = [false; ROW_CHUNK];
+        let m = self.cw.len();
+        let mut start = 0;
+        while start < m {
+            let end = (start + ROW_CHUNK).min(m);
+            let len = end - start;
+            let (cw, lo, hi) = (
+                &self.cw[start..end],
+                &self.lo[start..end],
+                &self.hi[start..end],
+            );
+            let mu = &self.mu[start..end];
+            let lambda = &mut self.lambda[start..end];
+            let q = &mut self.lambda_mu[start..end];
+            let prev = &mut self.residual_prev[start..end];
+            let mut any = false;
+            for i in 0..len {
+                let c = cw[i];
+                let v = c + q[i];
+                let p = project(v, lo[i], hi[i]);
+                let r = (c - p).abs();
+                let d = v - p;
+                lambda[i] = mu[i] * d;
+                let lane = &mut lanes[i % 4];
+                *lane = if r > *lane { r } else { *lane };
+                let g = (r > eps) & (r > decrease * prev[i]);
+                grow[i] = g;
+                any |= g;
+                // λ/μ = v − Π(v) for an unchanged penalty (no division).
+                q[i] = d;
+                prev[i] = r;
+            }
+            if any {
+                let mu = &mut self.mu[start..end];
+                let cap = &self.mu_max[start..end];
+                for i in (0..len).filter(|&i| grow[i]) {
+                    mu[i] = (mu[i] * growth).min(cap[i]);
+                    q[i] = lambda[i] / mu[i];
+                }
+            }
+            start = end;
+        }
+        lanes.iter().fold(0.0, |a, &b| a.max(b))
     }
 
     /// The multipliers back into the solution (zero on rows without a finite bound).
@@ -732,19 +862,33 @@ impl AlmSolver {
                         return finish(report, SolveStatus::OutOfTime);
                     }
                 }
-                let columns_start = clock.now();
-                self.ensure_columns(qp);
-                report.correction_columns += new_columns;
                 let step_start = clock.now();
-                if new_columns > 0 {
-                    let per_column = step_start.saturating_sub(columns_start) / new_columns as u32;
+                let first = self.plan_columns(qp);
+                report.correction_columns += new_columns;
+                self.set_linear_terms(qp);
+                // The Newton point and the new correction columns in one pair of sweeps.
+                self.riccati.solve_with_columns(
+                    qp,
+                    &self.lin_x,
+                    &self.lin_u,
+                    &mut self.xt,
+                    &mut self.ut,
+                    &self.new_rows,
+                    self.column_x[first..].iter_mut(),
+                    self.column_u[first..].iter_mut(),
+                );
+                // A sweep with new columns is charged to them (with the main solve's share: a
+                // conservative estimate), the rest of the step to the step.
+                let step_start = if new_columns > 0 {
+                    let now = clock.now();
+                    let per_column = now.saturating_sub(step_start) / new_columns as u32;
                     self.column_time.observe(per_column);
                     // `None` orders below every `Some`: the running maximum.
                     column_this_solve = column_this_solve.max(Some(per_column));
-                }
-                self.set_linear_terms(qp);
-                self.riccati
-                    .solve(qp, &self.lin_x, &self.lin_u, &mut self.xt, &mut self.ut);
+                    now
+                } else {
+                    step_start
+                };
                 if !self.apply_correction(qp) {
                     return finish(report, SolveStatus::NonFinite);
                 }
@@ -789,31 +933,7 @@ impl AlmSolver {
             }
             // Multiplier update and the primal residual.
             outer += 1;
-            let mut residual: f64 = 0.0;
-            for (((((mu, &c), l), q), prev), (&lo, &hi)) in self
-                .mu
-                .iter_mut()
-                .zip(&self.cw)
-                .zip(self.lambda.iter_mut())
-                .zip(self.lambda_mu.iter_mut())
-                .zip(self.residual_prev.iter_mut())
-                .zip(self.lo.iter().zip(&self.hi))
-            {
-                let v = c + *q;
-                let p = v.clamp(lo, hi);
-                let r = (c - p).abs();
-                let d = v - p;
-                *l = *mu * d;
-                residual = residual.max(r);
-                *q = if r > st.eps_abs && r > st.residual_decrease * *prev {
-                    *mu = (*mu * st.penalty_growth).min(st.penalty_max * row_weight(lo, hi));
-                    *l / *mu
-                } else {
-                    // λ/μ = v − Π(v) for an unchanged penalty (no division).
-                    d
-                };
-                *prev = r;
-            }
+            let residual = self.update_multipliers();
             report.primal_residual = residual;
             if residual <= st.eps_abs {
                 self.store_duals(sol);

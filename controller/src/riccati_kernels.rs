@@ -584,13 +584,14 @@ pub(crate) unsafe fn m_row<V: Lanes>(
 }
 
 /// K = −X'M = −H_uu⁻¹H_ux (X, M from [`inverse_factor_row`] and [`m_row`]) into the
-/// column-major NU×NX `gain`, four columns at a time (each row of K an independent sum).
-/// Returns whether every entry of K is finite.
+/// column-major NU×NX `gain` and as rows into `rows`, four columns at a time (each row of K an
+/// independent sum). Returns whether every entry of K is finite.
 #[inline(always)]
 pub(crate) unsafe fn gain<V: Lanes>(
     m: &Cols<NU>,
     x: &InputCols<NU>,
     gain: &mut SMatrix<f64, NU, NX>,
+    rows: &mut [[f64; NX]; NU],
 ) -> bool {
     unsafe {
         let out = gain.as_mut_slice().as_mut_ptr();
@@ -611,6 +612,7 @@ pub(crate) unsafe fn gain<V: Lanes>(
                 }
                 t[i] = a;
                 check = zero.mul_add(a, check);
+                store_state(a, rows[i].as_mut_ptr(), v);
             }
             let lo = V::transpose([t[0], t[1], t[2], t[3]]);
             let hi = V::transpose([t[4], t[5], t[6], t[7]]);
