@@ -98,6 +98,10 @@ pub const MAX_CORRECTIONS: usize = 12;
 // Every new column of a step fits in the step's one sweep.
 const _: () = assert!(MAX_CORRECTIONS <= MAX_COLUMNS);
 
+/// Outer iterations on one factorisation (with low-rank corrections in use) after which the
+/// next Newton step starts from a fresh one.
+const STALE_OUTER_ITERATIONS: usize = 8;
+
 /// The first bracket of the line search: τ ∈ [0, 4] (the Newton point is τ = 1).
 const LINE_SEARCH_START_MAX: f64 = 4.0;
 
@@ -802,6 +806,8 @@ impl AlmSolver {
         // Set when a converged point failed the stationarity check while low-rank corrections
         // were in use: the next step starts from a fresh factorisation.
         let mut polish = false;
+        // Outer iterations since the last factorisation.
+        let mut outer_since_factor = 0;
         // The longest Newton step (without its columns) and correction column measured in
         // this solve.
         let mut step_this_solve: Option<Duration> = None;
@@ -832,6 +838,7 @@ impl AlmSolver {
                     }
                     self.factor_time.observe(clock.now().saturating_sub(t0));
                     report.factorisations += 1;
+                    outer_since_factor = 0;
                     corrected_steps = 0;
                     polish = false;
                 }
@@ -950,6 +957,14 @@ impl AlmSolver {
                 if dual <= st.eps_dual_rel * scale.max(1.0) {
                     return finish(report, SolveStatus::Converged);
                 }
+                polish = true;
+            }
+            // `max_corrected_steps` counts within one subproblem, so one corrected step per
+            // outer iteration never calls for a fresh factorisation, and the corrected model's
+            // rounding can hold the residual above a tight tolerance for hundreds of outer
+            // iterations: after STALE_OUTER_ITERATIONS of them the next step refactorises.
+            outer_since_factor += 1;
+            if outer_since_factor >= STALE_OUTER_ITERATIONS && !self.changed.is_empty() {
                 polish = true;
             }
             if outer >= st.max_outer_iterations {
