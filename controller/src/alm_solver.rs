@@ -920,7 +920,14 @@ impl AlmSolver {
                         }
                     }
                 };
-                if tau != 0.0 {
+                if same {
+                    // The full step to the Newton point, whose pattern is the current one: the
+                    // iterate is the Newton point and its row values are c'w_newton, so the
+                    // active rows and the changed ones stay as they are (no pass over them).
+                    sol.u.copy_from_slice(&self.ut);
+                    sol.x[1..].copy_from_slice(&self.xt[1..]);
+                    std::mem::swap(&mut self.cw, &mut self.cw_newton);
+                } else if tau != 0.0 {
                     for k in 0..n {
                         let du = (self.ut[k] - sol.u[k]) * tau;
                         sol.u[k] += du;
