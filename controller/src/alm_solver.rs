@@ -299,30 +299,39 @@ impl AlmSolver {
         self.layout.gather_duals(sol, &mut self.lambda);
         self.residual_prev.resize(m, 0.0);
         self.active.resize(m, 0);
-        // One pass: initial penalties, finite warm-start multipliers (others as 0), λ/μ, no
-        // Hessian term factorised yet, no residual yet.
-        for ((((mu, &mu0), l), q), (f, prev)) in self
+        // One pass: initial penalties, finite warm-start multipliers (others as 0), λ/μ. The
+        // factorised Hessian terms are written by the first factorisation, which every solve
+        // starts with, and the residuals by the first multiplier update.
+        for (((mu, &mu0), l), q) in self
             .mu
             .iter_mut()
             .zip(&self.mu_initial)
             .zip(self.lambda.iter_mut())
             .zip(self.lambda_mu.iter_mut())
-            .zip(
-                self.shift_factored
-                    .iter_mut()
-                    .zip(self.residual_prev.iter_mut()),
-            )
         {
             *mu = mu0;
             if !l.is_finite() {
                 *l = 0.0;
             }
             *q = *l / mu0;
-            *f = 0.0;
-            *prev = f64::INFINITY;
         }
         self.column_rows.clear();
         ok
+    }
+
+    /// The active pattern at c'w = `cw` for the current multipliers, before the solve's first
+    /// factorisation (which makes the changed rows moot): one pass over four arrays.
+    #[inline(always)]
+    fn initial_pattern(&mut self) {
+        for (((a, &c), &q), (&lo, &hi)) in self
+            .active
+            .iter_mut()
+            .zip(&self.cw)
+            .zip(&self.lambda_mu)
+            .zip(self.lo.iter().zip(&self.hi))
+        {
+            *a = side(c + q, lo, hi);
+        }
     }
 
     /// The active pattern at c'w = `cw` for the current multipliers and, in the same pass, the
@@ -688,7 +697,7 @@ impl AlmSolver {
     /// rows, one branch-free pass (it vectorises: the residual in four lanes, the growth as
     /// flags) and, for the rare chunk where a penalty grows, a second pass over its flags.
     #[inline(always)]
-    fn update_multipliers(&mut self) -> f64 {
+    fn update_multipliers(&mut self, first: bool) -> f64 {
         let st = &self.settings;
         let (eps, decrease, growth) = (st.eps_abs, st.residual_decrease, st.penalty_growth);
         let mut lanes = [0.0_f64; 4];
@@ -717,7 +726,8 @@ impl AlmSolver {
                 lambda[i] = mu[i] * d;
                 let lane = &mut lanes[i % 4];
                 *lane = if r > *lane { r } else { *lane };
-                let g = (r > eps) & (r > decrease * prev[i]);
+                // No previous residual in the first update: no penalty grows.
+                let g = !first & (r > eps) & (r > decrease * prev[i]);
                 grow[i] = g;
                 any |= g;
                 // λ/μ = v − Π(v) for an unchanged penalty (no division).
@@ -799,7 +809,7 @@ impl AlmSolver {
             sol.x[k + 1] = qp.dynamics[k].apply(&sol.x[k], &sol.u[k]);
         }
         self.layout.eval(qp, &sol.x, &sol.u, &mut self.cw);
-        self.pattern();
+        self.initial_pattern();
         let st = self.settings.clone();
         let elapsed = |clock: &dyn Clock| clock.now().saturating_sub(start);
         let mut outer = 0;
@@ -947,7 +957,7 @@ impl AlmSolver {
             }
             // Multiplier update and the primal residual.
             outer += 1;
-            let residual = self.update_multipliers();
+            let residual = self.update_multipliers(outer == 1);
             report.primal_residual = residual;
             if residual <= st.eps_abs {
                 self.store_duals(sol);
