@@ -74,8 +74,8 @@ fn bench(c: &mut Criterion) {
                 &mut x,
                 &mut u,
                 &rows,
-                col_x.iter_mut(),
-                col_u.iter_mut(),
+                &mut col_x,
+                &mut col_u,
             )
         })
     });

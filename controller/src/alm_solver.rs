@@ -122,6 +122,22 @@ fn project(v: f64, lo: f64, hi: f64) -> f64 {
     }
 }
 
+/// The rows of the chunked passes, as (start, end) of each chunk of [`ROW_CHUNK`] rows (the
+/// last one shorter) of `m` rows.
+#[inline(always)]
+fn row_chunks(m: usize) -> impl Iterator<Item = (usize, usize)> {
+    (0..m)
+        .step_by(ROW_CHUNK)
+        .map(move |start| (start, (start + ROW_CHUNK).min(m)))
+}
+
+/// Whether a row's values v0 and v1 at both ends of a line-search bracket lie in [lo, hi]
+/// (non-short-circuit: one branch per row, not four; NaN counts as outside).
+#[inline(always)]
+fn inside_at_both_ends(v0: f64, v1: f64, lo: f64, hi: f64) -> bool {
+    (v0 >= lo) & (v0 <= hi) & (v1 >= lo) & (v1 <= hi)
+}
+
 /// −1 below the lower bound, +1 above the upper bound, 0 inside.
 #[inline]
 fn side(v: f64, lo: f64, hi: f64) -> i8 {
@@ -352,10 +368,7 @@ impl AlmSolver {
     fn update_rows(&mut self, tau: Option<f64>) {
         self.changed.clear();
         let mut fit = true;
-        let m = self.cw.len();
-        let mut start = 0;
-        while start < m {
-            let end = (start + ROW_CHUNK).min(m);
+        for (start, end) in row_chunks(self.cw.len()) {
             let cw = &mut self.cw[start..end];
             let active = &mut self.active[start..end];
             let (cn, q) = (&self.cw_newton[start..end], &self.lambda_mu[start..end]);
@@ -389,7 +402,6 @@ impl AlmSolver {
                     }
                 }
             }
-            start = end;
         }
         self.changes_fit = fit;
     }
@@ -397,10 +409,7 @@ impl AlmSolver {
     /// Whether the active pattern at the Newton point (`cw_newton`) is the current one.
     #[inline(always)]
     fn newton_pattern_unchanged(&self) -> bool {
-        let m = self.cw.len();
-        let mut start = 0;
-        while start < m {
-            let end = (start + ROW_CHUNK).min(m);
+        for (start, end) in row_chunks(self.cw.len()) {
             let (cn, q) = (&self.cw_newton[start..end], &self.lambda_mu[start..end]);
             let (lo, hi) = (&self.lo[start..end], &self.hi[start..end]);
             let a = &self.active[start..end];
@@ -412,7 +421,6 @@ impl AlmSolver {
             if differs {
                 return false;
             }
-            start = end;
         }
         true
     }
@@ -470,10 +478,7 @@ impl AlmSolver {
     #[inline(always)]
     fn collect_line_rows(&mut self, tau_max: f64, mut g: f64) -> f64 {
         self.line_rows.clear();
-        let m = self.cw.len();
-        let mut start = 0;
-        while start < m {
-            let end = (start + ROW_CHUNK).min(m);
+        for (start, end) in row_chunks(self.cw.len()) {
             let (cw, cn) = (&self.cw[start..end], &self.cw_newton[start..end]);
             let (q, lo, hi) = (
                 &self.lambda_mu[start..end],
@@ -489,8 +494,7 @@ impl AlmSolver {
             {
                 let v0 = c + q;
                 let v1 = v0 + tau_max * (cn - c);
-                // Non-short-circuit (NaN counts as outside).
-                outside |= !((v0 >= lo) & (v0 <= hi) & (v1 >= lo) & (v1 <= hi));
+                outside |= !inside_at_both_ends(v0, v1, lo, hi);
             }
             if outside {
                 let (mu, active) = (&self.mu[start..end], &self.active[start..end]);
@@ -507,13 +511,11 @@ impl AlmSolver {
                         g -= mu * s * (s + e);
                     }
                     let v1 = v0 + tau_max * s;
-                    let inside = (v0 >= lo) & (v0 <= hi) & (v1 >= lo) & (v1 <= hi);
-                    if !inside {
+                    if !inside_at_both_ends(v0, v1, lo, hi) {
                         self.line_rows.push([v0, s, lo, hi, mu]);
                     }
                 }
             }
-            start = end;
         }
         g
     }
@@ -618,24 +620,26 @@ impl AlmSolver {
         self.column_rows.truncate(keep);
     }
 
-    /// Assigns a column slot to every changed row without a correction column and writes its
-    /// linear terms into `new_rows`; the new columns are the slots from the returned index on.
+    /// The changed rows without a correction column (those [`Self::plan_columns`] adds).
     #[inline(always)]
-    fn plan_columns(&mut self, qp: &StageQp) -> usize {
+    fn new_columns(&self) -> usize {
+        let fresh = |(j, _): &&(usize, f64)| !self.column_rows.contains(j);
+        self.changed.iter().filter(fresh).count()
+    }
+
+    /// Assigns a column slot to each of the `new_columns` changed rows without a correction
+    /// column and writes its linear terms into `new_rows`; the new columns are the slots from
+    /// the returned index on.
+    #[inline(always)]
+    fn plan_columns(&mut self, qp: &StageQp, new_columns: usize) -> usize {
         self.new_rows.clear();
-        let fresh = |j: &usize, rows: &[usize]| !rows.contains(j);
-        let count = self
-            .changed
-            .iter()
-            .filter(|(j, _)| fresh(j, &self.column_rows))
-            .count();
-        if self.column_rows.len() + count > MAX_CORRECTIONS {
+        if self.column_rows.len() + new_columns > MAX_CORRECTIONS {
             self.drop_unused_columns();
         }
         let first = self.column_rows.len();
         for c in 0..self.changed.len() {
             let j = self.changed[c].0;
-            if fresh(&j, &self.column_rows) {
+            if !self.column_rows.contains(&j) {
                 self.new_rows.push(self.layout.row_terms(qp, j));
                 self.column_rows.push(j);
             }
@@ -702,10 +706,7 @@ impl AlmSolver {
         let (eps, decrease, growth) = (st.eps_abs, st.residual_decrease, st.penalty_growth);
         let mut lanes = [0.0_f64; 4];
         let mut grow = [false; ROW_CHUNK];
-        let m = self.cw.len();
-        let mut start = 0;
-        while start < m {
-            let end = (start + ROW_CHUNK).min(m);
+        for (start, end) in row_chunks(self.cw.len()) {
             let len = end - start;
             let (cw, lo, hi) = (
                 &self.cw[start..end],
@@ -742,7 +743,6 @@ impl AlmSolver {
                     q[i] = lambda[i] / mu[i];
                 }
             }
-            start = end;
         }
         lanes.iter().fold(0.0, |a, &b| a.max(b))
     }
@@ -814,7 +814,8 @@ impl AlmSolver {
         let elapsed = |clock: &dyn Clock| clock.now().saturating_sub(start);
         let mut outer = 0;
         // Set when a converged point failed the stationarity check while low-rank corrections
-        // were in use: the next step starts from a fresh factorisation.
+        // were in use, or after STALE_OUTER_ITERATIONS on one factorisation: the next step
+        // starts from a fresh factorisation.
         let mut polish = false;
         // Outer iterations since the last factorisation.
         let mut outer_since_factor = 0;
@@ -855,11 +856,7 @@ impl AlmSolver {
                 if !self.changed.is_empty() {
                     corrected_steps += 1;
                 }
-                let new_columns = self
-                    .changed
-                    .iter()
-                    .filter(|(j, _)| !self.column_rows.contains(j))
-                    .count();
+                let new_columns = self.new_columns();
                 if let Some(b) = budget {
                     // What this solve measured is current; the recent window only stands in
                     // before that.
@@ -880,7 +877,7 @@ impl AlmSolver {
                     }
                 }
                 let step_start = clock.now();
-                let first = self.plan_columns(qp);
+                let first = self.plan_columns(qp, new_columns);
                 report.correction_columns += new_columns;
                 self.set_linear_terms(qp);
                 // The Newton point and the new correction columns in one pair of sweeps.
@@ -891,8 +888,8 @@ impl AlmSolver {
                     &mut self.xt,
                     &mut self.ut,
                     &self.new_rows,
-                    self.column_x[first..].iter_mut(),
-                    self.column_u[first..].iter_mut(),
+                    &mut self.column_x[first..],
+                    &mut self.column_u[first..],
                 );
                 // A sweep with new columns is charged to them (with the main solve's share: a
                 // conservative estimate), the rest of the step to the step.

@@ -449,9 +449,9 @@ impl Riccati {
         x: &mut [StateVector],
         u: &mut [InputVector],
     ) {
-        let none: [&mut [StateVector]; 0] = [];
-        let none_u: [&mut [InputVector]; 0] = [];
-        self.sweep(qp, Some((lin_x, lin_u)), x, u, &[], none, none_u);
+        let (none_x, none_u): (&mut [Vec<StateVector>], &mut [Vec<InputVector>]) =
+            (&mut [], &mut []);
+        self.sweep(qp, Some((lin_x, lin_u)), x, u, &[], none_x, none_u);
     }
 
     /// Solves the homogeneous part of the factorised problem for one constraint row: x_0 = 0,
@@ -467,21 +467,15 @@ impl Riccati {
         x: &mut [StateVector],
         u: &mut [InputVector],
     ) {
-        self.sweep(
-            qp,
-            None,
-            &mut [],
-            &mut [],
-            std::slice::from_ref(row),
-            [x],
-            [u],
-        );
+        let rows = std::slice::from_ref(row);
+        self.sweep(qp, None, &mut [], &mut [], rows, &mut [x], &mut [u]);
     }
 
     /// [`Self::solve`] and, in the same two sweeps over the stages, the homogeneous solves of
     /// `rows` (each as [`Self::solve_homogeneous`], into `col_x[j]`, `col_u[j]`): each stage's
     /// factor and dynamics are read from memory once for all of them. Every solve's arithmetic
-    /// is exactly the one it has alone. At most [`MAX_COLUMNS`] rows.
+    /// is exactly the one it has alone. At most [`MAX_COLUMNS`] rows, with a state and an input
+    /// column each.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     pub fn solve_with_columns<X, U>(
@@ -492,8 +486,8 @@ impl Riccati {
         x: &mut [StateVector],
         u: &mut [InputVector],
         rows: &[RowTerms],
-        col_x: impl IntoIterator<Item = X>,
-        col_u: impl IntoIterator<Item = U>,
+        col_x: &mut [X],
+        col_u: &mut [U],
     ) where
         X: AsMut<[StateVector]>,
         U: AsMut<[InputVector]>,
@@ -513,8 +507,8 @@ impl Riccati {
         x: &mut [StateVector],
         u: &mut [InputVector],
         rows: &[RowTerms],
-        col_x: impl IntoIterator<Item = X>,
-        col_u: impl IntoIterator<Item = U>,
+        col_x: &mut [X],
+        col_u: &mut [U],
     ) where
         X: AsMut<[StateVector]>,
         U: AsMut<[InputVector]>,
@@ -522,14 +516,11 @@ impl Riccati {
         let n = qp.stages();
         let m = rows.len();
         assert!(m <= MAX_COLUMNS, "at most {MAX_COLUMNS} columns per sweep");
-        let mut cx: [Option<X>; MAX_COLUMNS] = std::array::from_fn(|_| None);
-        let mut cu: [Option<U>; MAX_COLUMNS] = std::array::from_fn(|_| None);
-        for (slot, c) in cx.iter_mut().zip(col_x).take(m) {
-            *slot = Some(c);
-        }
-        for (slot, c) in cu.iter_mut().zip(col_u).take(m) {
-            *slot = Some(c);
-        }
+        assert!(
+            col_x.len() >= m && col_u.len() >= m,
+            "a state and an input column per row"
+        );
+        let (col_x, col_u) = (&mut col_x[..m], &mut col_u[..m]);
         let mut p = main.map_or(StateVector::zeros(), |(lin_x, _)| qp.terminal_qv + lin_x[n]);
         // Each column's value-function gradient; its backward pass starts at its stage, since
         // nothing above it carries a linear term.
@@ -557,8 +548,8 @@ impl Riccati {
                     p = StateVector::from(next);
                 }
             }
-            for ((row, cp), cu) in rows.iter().zip(col_p.iter_mut()).zip(cu.iter_mut()) {
-                let cu = cu.as_mut().expect("one input column per row").as_mut();
+            for ((row, cp), cu) in rows.iter().zip(col_p.iter_mut()).zip(col_u.iter_mut()) {
+                let cu = cu.as_mut();
                 let top = row.stage.min(n);
                 if k > top {
                     cu[k] = InputVector::zeros();
@@ -584,8 +575,8 @@ impl Riccati {
         if main.is_some() {
             x[0] = qp.x0;
         }
-        for c in cx.iter_mut().take(m) {
-            c.as_mut().expect("one state column per row").as_mut()[0] = StateVector::zeros();
+        for c in col_x.iter_mut() {
+            c.as_mut()[0] = StateVector::zeros();
         }
         for k in 0..n {
             let (dynamics, gain) = (&qp.dynamics[k], &self.gain[k]);
@@ -594,11 +585,8 @@ impl Riccati {
                 u[k] = uk;
                 x[k + 1] = dynamics.apply(&x[k], &uk);
             }
-            for (cx, cu) in cx.iter_mut().zip(cu.iter_mut()).take(m) {
-                let (cx, cu) = (
-                    cx.as_mut().expect("one state column per row").as_mut(),
-                    cu.as_mut().expect("one input column per row").as_mut(),
-                );
+            for (cx, cu) in col_x.iter_mut().zip(col_u.iter_mut()) {
+                let (cx, cu) = (cx.as_mut(), cu.as_mut());
                 let uk = mat_vec::mul(gain, &cx[k]) + cu[k];
                 cu[k] = uk;
                 cx[k + 1] = dynamics.apply_linear(&cx[k], &uk);

@@ -217,14 +217,7 @@ fn columns_in_one_sweep_are_the_homogeneous_solves_of_their_rows() {
     let mut col_x = vec![vec![StateVector::zeros(); n + 1]; rows.len()];
     let mut col_u = vec![vec![InputVector::zeros(); n]; rows.len()];
     r.solve_with_columns(
-        &qp,
-        &lin_x,
-        &lin_u,
-        &mut sol.x,
-        &mut sol.u,
-        &rows,
-        col_x.iter_mut(),
-        col_u.iter_mut(),
+        &qp, &lin_x, &lin_u, &mut sol.x, &mut sol.u, &rows, &mut col_x, &mut col_u,
     );
     // Bit for bit the separate solves.
     let mut alone = QpSolution::zeros(n);
