@@ -43,6 +43,20 @@ fn bench(c: &mut Criterion) {
     group.bench_function("riccati_factor_409", |b| {
         b.iter(|| riccati.factor(black_box(&qp), &shift).unwrap())
     });
+    // The closed loop's case: the plant's steps between solves leave the QP and the factor's
+    // storage out of the caches (a 64 MiB pass evicts the last level).
+    let mut evict = vec![0u8; 64 << 20];
+    group.bench_function("riccati_factor_409_cold", |b| {
+        b.iter_batched(
+            || {
+                for (i, v) in evict.iter_mut().enumerate().step_by(64) {
+                    *v = v.wrapping_add(i as u8);
+                }
+            },
+            |_| riccati.factor(black_box(&qp), &shift).unwrap(),
+            criterion::BatchSize::PerIteration,
+        )
+    });
     group.bench_function("riccati_factor_409_portable", |b| {
         b.iter(|| riccati.factor_portable(black_box(&qp), &shift).unwrap())
     });

@@ -359,6 +359,21 @@ impl Riccati {
         let mut a_om_t = Cols::<N_OM>::ZERO;
         let mut b_om_t = InputCols::<N_OM>::ZERO;
         for k in (0..n).rev() {
+            // The next stage's inputs, asked for before this stage's work: where the caller's
+            // loop has evicted them (the `riccati_factor_409_cold` bench) their loads then
+            // overlap this stage's arithmetic; cached, it changes nothing.
+            if k > 0 {
+                let j = k - 1;
+                let c = &qp.cost[j];
+                prefetch(&c.q);
+                prefetch(&c.s);
+                prefetch(&c.r);
+                prefetch(&qp.dynamics[j]);
+                prefetch(&qp.state[j].brake);
+                prefetch(&shift.x_diag[j]);
+                prefetch(&shift.u_diag[j]);
+                prefetch(&shift.brake_weight[j]);
+            }
             let dynamics = &qp.dynamics[k];
             let cost = &qp.cost[k];
             let dt = dynamics.dt;
@@ -625,6 +640,26 @@ pub fn lq_stationarity_residual(qp: &StageQp, x: &[StateVector], u: &[InputVecto
         nu = c.q * x[k] + c.s * u[k] + c.qv + qp.dynamics[k].at_mul(&nu);
     }
     worst
+}
+
+/// Asks the memory system for every cache line of `r` (a hint: no fault, no effect on
+/// results).
+#[inline(always)]
+fn prefetch<T>(r: &T) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use core::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let p = (r as *const T).cast::<i8>();
+        let mut off = 0;
+        while off < std::mem::size_of::<T>() {
+            // SAFETY: a prefetch never faults; the address lies in `r`.
+            #[allow(unused_unsafe)]
+            unsafe {
+                _mm_prefetch::<_MM_HINT_T0>(p.add(off))
+            };
+            off += 64;
+        }
+    }
 }
 
 #[cfg(test)]
