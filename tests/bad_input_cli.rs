@@ -134,3 +134,13 @@ fn identify_line_count_0_is_refused_before_the_session() {
         "--line-count must be ≥ 1, got 0",
     );
 }
+
+#[test]
+fn a_negative_or_non_finite_fade_in_is_refused_naming_the_flag() {
+    for fade in ["-1", "NaN", "inf"] {
+        refused(
+            &["bench", "mpc", "--cycles", "1", "--fade-in-s", fade],
+            "--fade-in-s must be a time of at least 0 s",
+        );
+    }
+}

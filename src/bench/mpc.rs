@@ -51,6 +51,9 @@ pub struct MpcBench {
     pub reference: String,
     /// Amplitude scale of the synthetic reference.
     pub amplitude: f64,
+    /// Fade-in of the synthetic reference from rest (s; 0: none), see
+    /// [`super::mpc_reference::synthetic_reference`].
+    pub fade_in_s: f64,
     /// Weight of the real-time iteration's linearisation damping (`None`: the controller's
     /// default, `controller::rti::DEFAULT_LINEARISATION_DAMPING`; 0 undamped).
     pub rti_damping: Option<f64>,
@@ -263,7 +266,7 @@ fn run_with<M: OutputModel>(
     let mut s = Samples::default();
     let mut a_prev = AxisVector::zeros();
     let mut clarabel = ClarabelSolver::default();
-    let mut source = ReferenceSource::new(&bench.reference, bench.amplitude)?;
+    let mut source = ReferenceSource::new(&bench.reference, bench.amplitude, bench.fade_in_s)?;
     for cycle in 0..bench.cycles {
         source.fill(&bench.reference, cycle, dt, &mut prediction)?;
         let input = CycleInput {
@@ -428,6 +431,7 @@ mod tests {
             budget: Duration::from_secs(60),
             reference: "synthetic".to_string(),
             amplitude: 1.0,
+            fade_in_s: crate::bench::mpc_reference::DEFAULT_FADE_IN_S,
             rti_damping: None,
             warm_up: true,
         }

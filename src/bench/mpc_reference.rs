@@ -8,11 +8,23 @@ use crate::nodes::cueing_client::REST_REFERENCE;
 use crate::scenario::resolve;
 use crate::vehicle::Vehicle;
 
+/// The bench's default fade-in of the synthetic reference (s): see [`synthetic_reference`].
+pub const DEFAULT_FADE_IN_S: f64 = 2.0;
+
 /// Synthetic reference ŷ(t) in H, [fx, fy, fz (m/s²), ωx, ωy, ωz (rad/s)]: the rest value
-/// [0, 0, 9.81, 0, 0, 0] plus, per channel j, `amplitude`·amp_j·(½·three sines + a ±1 doublet of
-/// 1 s halves repeating every 8 + j s).
-pub fn synthetic_reference(t: f64, amplitude: f64) -> OutputVector {
+/// [0, 0, 9.81, 0, 0, 0] plus, per channel j, w(t)·`amplitude`·amp_j·(½·three sines + a ±1
+/// doublet of 1 s halves repeating every 8 + j s), where w rises from 0 to 1 over the first
+/// `fade_in` s as a raised cosine, w(t) = ½(1 − cos(π t / fade_in)), and is 1 after (and for
+/// `fade_in` = 0). The fade makes the reference start at rest, where the bench warms the
+/// controller up, as a vehicle's cues do; without it the first cycle asks for a step of up to
+/// `amplitude`·amp_j at once.
+pub fn synthetic_reference(t: f64, amplitude: f64, fade_in: f64) -> OutputVector {
     let rest = REST_REFERENCE;
+    let w = if t < fade_in {
+        0.5 * (1.0 - (std::f64::consts::PI * t / fade_in).cos())
+    } else {
+        1.0
+    };
     let amp = [0.6, 0.8, 0.5, 0.08, 0.08, 0.1];
     OutputVector::from_fn(|j, _| {
         let jf = j as f64;
@@ -27,27 +39,30 @@ pub fn synthetic_reference(t: f64, amplitude: f64) -> OutputVector {
         } else {
             0.0
         };
-        rest[j] + amplitude * amp[j] * (0.5 * sines + doublet)
+        rest[j] + w * amplitude * amp[j] * (0.5 * sines + doublet)
     })
 }
 
 /// The bench's reference source.
 pub enum ReferenceSource {
-    /// [`synthetic_reference`] with this amplitude scale.
+    /// [`synthetic_reference`] with this amplitude scale and fade-in.
     Synthetic {
         /// Scale of the cues (1: a few m/s² and tenths of rad/s).
         amplitude: f64,
+        /// Length of the fade-in from rest (s).
+        fade_in: f64,
     },
     /// A scenario's vehicle.
     Vehicle(Box<Vehicle>),
 }
 
 impl ReferenceSource {
-    /// The synthetic reference for `name == "synthetic"`, else the vehicle of scenario `name`
-    /// (a registered name or a file); errors name `--reference`.
-    pub fn new(name: &str, amplitude: f64) -> anyhow::Result<Self> {
+    /// The synthetic reference for `name == "synthetic"` (amplitude scale and fade-in
+    /// length in s, see [`synthetic_reference`]), else the vehicle of scenario `name` (a
+    /// registered name or a file); errors name `--reference`.
+    pub fn new(name: &str, amplitude: f64, fade_in: f64) -> anyhow::Result<Self> {
         if name == "synthetic" {
-            return Ok(Self::Synthetic { amplitude });
+            return Ok(Self::Synthetic { amplitude, fade_in });
         }
         let context = |e: &dyn std::fmt::Display| anyhow::anyhow!("--reference {name}: {e}");
         let scenario = resolve(name).map_err(|e| context(&e))?;
@@ -66,10 +81,10 @@ impl ReferenceSource {
         prediction: &mut [OutputVector],
     ) -> anyhow::Result<()> {
         match self {
-            Self::Synthetic { amplitude } => {
+            Self::Synthetic { amplitude, fade_in } => {
                 let t = cycle as f64 * dt;
                 for (k, p) in prediction.iter_mut().enumerate() {
-                    *p = synthetic_reference(t + k as f64 * dt, *amplitude);
+                    *p = synthetic_reference(t + k as f64 * dt, *amplitude, *fade_in);
                 }
             }
             Self::Vehicle(v) => {
@@ -100,7 +115,7 @@ mod tests {
     #[test]
     fn the_synthetic_reference_starts_at_rest_plus_its_sines_and_the_first_doublet_half() {
         // t = 0: channel j is rest_j + amp_j·(½(sin j + ½ sin 2j) + 1) (sin 0 = 0, τ = 0 < 1).
-        let y = synthetic_reference(0.0, 1.0);
+        let y = synthetic_reference(0.0, 1.0, 0.0);
         let expect_fy = 0.8 * (0.5 * (1.0_f64.sin() + 0.5 * 2.0_f64.sin()) + 1.0);
         assert!((y[1] - expect_fy).abs() < 1e-15, "{}", y[1]);
         assert!(
@@ -108,13 +123,40 @@ mod tests {
                 < 1e-15
         );
         // Zero amplitude is the rest reference.
-        let rest = synthetic_reference(3.7, 0.0);
+        let rest = synthetic_reference(3.7, 0.0, 0.0);
         assert_eq!(rest, OutputVector::new(0.0, 0.0, 9.81, 0.0, 0.0, 0.0));
     }
 
     #[test]
+    fn the_fade_in_starts_at_rest_and_reaches_the_full_reference_at_its_end() {
+        let rest = OutputVector::from_column_slice(&REST_REFERENCE);
+        let fade = 2.0;
+        assert_eq!(synthetic_reference(0.0, 1.0, fade), rest);
+        // Halfway, w = ½(1 − cos(π/2)) = ½ of the unfaded cue about rest.
+        let (half, full) = (
+            synthetic_reference(1.0, 1.0, fade),
+            synthetic_reference(1.0, 1.0, 0.0),
+        );
+        for j in 0..6 {
+            let expect = rest[j] + 0.5 * (full[j] - rest[j]);
+            assert!(
+                (half[j] - expect).abs() < 1e-12,
+                "channel {j}: {} vs {expect}",
+                half[j]
+            );
+        }
+        // From the fade's end on, the reference is the unfaded one.
+        for t in [2.0, 2.5, 9.3] {
+            assert_eq!(
+                synthetic_reference(t, 1.5, fade),
+                synthetic_reference(t, 1.5, 0.0)
+            );
+        }
+    }
+
+    #[test]
     fn a_scenario_predicting_too_few_rows_is_an_error_naming_both_counts() {
-        let mut source = ReferenceSource::new("default", 1.0).unwrap();
+        let mut source = ReferenceSource::new("default", 1.0, DEFAULT_FADE_IN_S).unwrap();
         let mut prediction = vec![OutputVector::zeros(); 2000];
         let e = source
             .fill("default", 0, 0.012, &mut prediction)

@@ -36,6 +36,15 @@ pub struct Args {
     /// Synthetic reference amplitude scale (1: moderate cues, a few m/s² and tenths of rad/s).
     #[arg(long, default_value_t = 1.0)]
     pub amplitude: f64,
+    /// Synthetic reference fade-in (s): the cues rise from rest as a raised cosine over this
+    /// time, so the reference starts where the controller was warmed up (0: the full
+    /// reference from cycle 0, a step away from rest).
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        default_value_t = cuebench::bench::mpc_reference::DEFAULT_FADE_IN_S
+    )]
+    pub fade_in_s: f64,
     /// Terminal constraint: `free` (the default, as in the paper) or `rest` (q̇_N = 0).
     #[arg(long, default_value = "free")]
     pub terminal: String,
@@ -137,6 +146,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             args.budget_ms
         );
     }
+    if !(args.fade_in_s.is_finite() && args.fade_in_s >= 0.0) {
+        anyhow::bail!(
+            "--fade-in-s must be a time of at least 0 s, got {}",
+            args.fade_in_s
+        );
+    }
     let mut config = MpcConfig {
         horizon_steps: args.n,
         terminal_constraint,
@@ -160,6 +175,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         budget: Duration::from_secs_f64(args.budget_ms * 1e-3),
         reference: args.reference.clone(),
         amplitude: args.amplitude,
+        fade_in_s: args.fade_in_s,
         rti_damping: args.rti_damping,
         warm_up: !args.cold_start,
     };
