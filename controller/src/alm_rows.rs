@@ -37,16 +37,86 @@ pub(crate) struct RowRef {
     pub index: usize,
 }
 
+/// Rows per axis in a braking table grouped by axis (towards both limits).
+const BRAKE_ROWS_PER_AXIS: usize = 2 * BRAKE_CHORDS;
+
+/// The braking rows every state x_1 … x_N shares, when they share one table (as the QP builder
+/// makes them), with each row's axis the one its place in a table grouped by axis names
+/// (rows `BRAKE_ROWS_PER_AXIS`·i … of axis i): their coefficients by column, so evaluating a
+/// stage's rows reads 1 KiB that stays in the cache instead of its own 2 KiB of rows, and
+/// vectorises over each axis's rows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct SharedBrakeRows {
+    coef_q: [f64; NB],
+    coef_v: [f64; NB],
+}
+
+impl SharedBrakeRows {
+    /// The shared table of `qp`'s states 1..=N, if they share one grouped by axis.
+    fn of(qp: &StageQp) -> Option<Self> {
+        let first = &qp.state.get(1)?.brake;
+        // An unused row (no coefficient, no bound, see `BrakeRow::INACTIVE`) is 0 whichever
+        // axis it names.
+        let unused = |r: &crate::qp::BrakeRow| {
+            r.coef_q == 0.0 && r.coef_v == 0.0 && r.upper == f64::INFINITY
+        };
+        let grouped = first
+            .iter()
+            .enumerate()
+            .all(|(j, r)| r.axis == j / BRAKE_ROWS_PER_AXIS || unused(r));
+        if !grouped || qp.state[2..].iter().any(|s| s.brake != *first) {
+            return None;
+        }
+        Some(Self {
+            coef_q: std::array::from_fn(|j| first[j].coef_q),
+            coef_v: std::array::from_fn(|j| first[j].coef_v),
+        })
+    }
+
+    /// The rows' values at a finite x, as [`crate::qp::BrakeRow::eval`] computes each
+    /// (coef_q·q_i + coef_v·q̇_i, the same operations in the same order; an unused row's 0 may
+    /// differ in its sign).
+    #[inline(always)]
+    fn eval(&self, x: &StateVector, out: &mut [f64]) {
+        for i in 0..N_AXES {
+            let (q, v) = (x[i], x[IV + i]);
+            let rows = i * BRAKE_ROWS_PER_AXIS..(i + 1) * BRAKE_ROWS_PER_AXIS;
+            for ((o, &cq), &cv) in out[rows.clone()]
+                .iter_mut()
+                .zip(&self.coef_q[rows.clone()])
+                .zip(&self.coef_v[rows])
+            {
+                *o = cq * q + cv * v;
+            }
+        }
+    }
+}
+
 /// The row layout of a problem with `n` stages (see the module docs).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct RowLayout {
     n: usize,
+    /// The braking rows the states share, if they do (found by [`Self::of`]).
+    shared_brake: Option<SharedBrakeRows>,
 }
 
 impl RowLayout {
-    /// The layout of `n` stages.
+    /// The layout of `n` stages, evaluating every state's own braking rows.
+    #[cfg(test)]
     pub fn new(n: usize) -> Self {
-        Self { n }
+        Self {
+            n,
+            shared_brake: None,
+        }
+    }
+
+    /// The layout of `qp`, which also notes whether its states share one braking table (one
+    /// pass over the rows, repaid by the first evaluation that uses it).
+    pub fn of(qp: &StageQp) -> Self {
+        Self {
+            n: qp.stages(),
+            shared_brake: SharedBrakeRows::of(qp),
+        }
     }
 
     /// Number of rows.
@@ -119,6 +189,10 @@ impl RowLayout {
             let o = s + (k - 1) * NX;
             out[o..o + NX].copy_from_slice(xk.as_slice());
             let o = b + (k - 1) * NB;
+            if let Some(shared) = &self.shared_brake {
+                shared.eval(xk, &mut out[o..o + NB]);
+                continue;
+            }
             for (row, v) in qp.state[k].brake.iter().zip(&mut out[o..o + NB]) {
                 *v = row.eval(xk);
             }
@@ -317,6 +391,42 @@ mod tests {
             }
         }
         assert_eq!(r, layout.len());
+    }
+
+    #[test]
+    fn a_shared_braking_table_evaluates_as_every_states_own_rows_do() {
+        // The QP builder's rows: one table grouped by axis for every state.
+        let config = crate::config::MpcConfig::default();
+        let n = 6;
+        let builder = crate::qp_builder::QpBuilder::new(&config);
+        let mut qp = StageQp::zeros(n);
+        for s in qp.state.iter_mut() {
+            s.brake = *builder.brake_rows();
+        }
+        let shared = RowLayout::of(&qp);
+        assert!(shared.shared_brake.is_some());
+        let mut sol = QpSolution::zeros(n);
+        for (k, x) in sol.x.iter_mut().enumerate() {
+            *x = StateVector::from_fn(|i, _| ((k * 37 + i * 11) % 17) as f64 * 0.173 - 1.3);
+        }
+        let (mut fast, mut own) = (vec![0.0; shared.len()], vec![0.0; shared.len()]);
+        shared.eval(&qp, &sol.x, &sol.u, &mut fast);
+        RowLayout::new(n).eval(&qp, &sol.x, &sol.u, &mut own);
+        // Bit for bit where a row is used (the same products and sums), and 0 where not.
+        let brake_start = n * (NU + NX);
+        for (r, (a, b)) in fast.iter().zip(&own).enumerate() {
+            let row = &qp.state[1].brake[(r.max(brake_start) - brake_start) % NB];
+            let used = r < brake_start || row.upper.is_finite();
+            assert!(if used {
+                a.to_bits() == b.to_bits()
+            } else {
+                *a == 0.0 && *b == 0.0
+            });
+        }
+        assert!(own[brake_start..].iter().any(|v| *v != 0.0));
+        // One state with rows of its own: no shared table.
+        qp.state[3].brake[5].upper += 1.0;
+        assert!(RowLayout::of(&qp).shared_brake.is_none());
     }
 
     #[test]

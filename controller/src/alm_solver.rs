@@ -276,7 +276,7 @@ impl AlmSolver {
     #[inline(always)]
     fn collect_rows(&mut self, qp: &StageQp, sol: &QpSolution) -> bool {
         let mu0 = self.settings.penalty;
-        self.layout = RowLayout::new(qp.stages());
+        self.layout = RowLayout::of(qp);
         let m = self.layout.len();
         for v in [
             &mut self.lo,
