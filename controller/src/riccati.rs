@@ -65,24 +65,44 @@ impl InputCholesky {
         l: [[0.0; NU]; NU],
         inv_diag: [0.0; NU],
     };
+}
 
-    /// d ← H_uu⁻¹d = L'⁻¹L⁻¹d.
+/// X = L⁻¹ of a stage's H_uu = L L' by rows (`rows[i][j]` = X_ij; lower triangular, exact
+/// zeros above its diagonal), so H_uu⁻¹d = X'(X d) is independent dot products and axpys
+/// instead of two chains of substitutions.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct InverseFactor {
+    rows: [[f64; NU]; NU],
+}
+
+impl InverseFactor {
+    const ZERO: Self = Self {
+        rows: [[0.0; NU]; NU],
+    };
+
+    /// From X by rows (as [`kernels::inverse_factor_row`] writes it).
+    #[inline(always)]
+    fn of(x: &InputCols<NU>) -> Self {
+        Self { rows: x.0 }
+    }
+
+    /// d ← H_uu⁻¹d = X'(X d): y_i = X[i, :]·d, then d = Σ_j y_j X[j, :]'.
     #[inline(always)]
     fn solve(&self, d: &mut InputVector) {
-        for i in 0..NU {
-            let mut v = d[i];
-            for j in 0..i {
-                v -= self.l[j][i] * d[j];
+        let d_in = &d.data.0[0];
+        let y: [f64; NU] = std::array::from_fn(|i| {
+            let row = &self.rows[i];
+            let mut s = 0.0;
+            for (a, b) in row.iter().zip(d_in) {
+                s += a * b;
             }
-            d[i] = v * self.inv_diag[i];
+            s
+        });
+        let mut out = [0.0; NU];
+        for (row, &yj) in self.rows.iter().zip(&y) {
+            axpy(&mut out, yj, row);
         }
-        for i in (0..NU).rev() {
-            let mut v = d[i];
-            for j in (i + 1)..NU {
-                v -= self.l[i][j] * d[j];
-            }
-            d[i] = v * self.inv_diag[i];
-        }
+        *d = InputVector::from(out);
     }
 }
 
@@ -182,7 +202,8 @@ pub const fn factor_flops_per_stage() -> usize {
 #[derive(Clone, Debug)]
 pub struct Riccati {
     gain: Vec<GainMatrix>,
-    chol: Vec<InputCholesky>,
+    /// X_k = L_k⁻¹ of each stage's H_uu (the sweeps' H_uu⁻¹ products).
+    inv_factor: Vec<InverseFactor>,
     p_c: Vec<StateVector>,
     /// Per stage, for the backward sweep's products (rows as contiguous arrays, so each
     /// product is a few axpys): the rows of K_k, and the OM rows of A_k and B_k.
@@ -280,7 +301,7 @@ impl Riccati {
     pub fn new(n: usize) -> Self {
         Self {
             gain: vec![GainMatrix::zeros(); n],
-            chol: vec![InputCholesky::ZERO; n],
+            inv_factor: vec![InverseFactor::ZERO; n],
             p_c: vec![StateVector::zeros(); n],
             sweep_rows: vec![SweepRows::ZERO; n],
         }
@@ -398,7 +419,7 @@ impl Riccati {
             // H_uu = L L' (column-major L). H_ux' = S + A'G and F = P A (needed for H_xx only,
             // so not at stage 0) do not depend on the factor: they run between its columns.
             let mut unit = 0;
-            let chol = cholesky(&huu, |j, partial| {
+            cholesky(&huu, |j, partial| {
                 for _ in 0..2 {
                     // SAFETY: as above.
                     unsafe {
@@ -443,7 +464,7 @@ impl Riccati {
                 // Symmetric terms: P stays exactly symmetric.
                 add_brake_rows(pm, &qp.state[k].brake, &shift.brake_weight[k]);
             }
-            self.chol[k] = chol;
+            self.inv_factor[k] = InverseFactor::of(&l_inv);
             let rows = &mut self.sweep_rows[k];
             for (row, col) in rows.a_om.iter_mut().zip(&a_om_t.0) {
                 row.copy_from_slice(&col[..NX]);
@@ -547,14 +568,14 @@ impl Riccati {
         }
         for k in (0..n).rev() {
             let dynamics = &qp.dynamics[k];
-            let chol = &self.chol[k];
+            let inv_factor = &self.inv_factor[k];
             let (rows_k, dt) = (&self.sweep_rows[k], dynamics.dt);
             if let Some((lin_x, lin_u)) = main {
                 let cost = &qp.cost[k];
                 let pc = (self.p_c[k] + p).data.0[0];
                 let hu = cost.rv + lin_u[k] + InputVector::from(rows_k.bt_mul(dt, &pc));
                 let mut d = hu;
-                chol.solve(&mut d);
+                inv_factor.solve(&mut d);
                 u[k] = -d;
                 if k > 0 {
                     let mut next = (cost.qv + lin_x[k]).data.0[0];
@@ -575,7 +596,7 @@ impl Riccati {
                     hu += row.lin_u;
                 }
                 let mut d = hu;
-                chol.solve(&mut d);
+                inv_factor.solve(&mut d);
                 cu[k] = -d;
                 if k > 0 {
                     let mut next = rows_k.at_mul(dt, &cp.data.0[0]);
