@@ -11,7 +11,8 @@
 //! The factorisation computes each stage with the kernels of `riccati_kernels.rs` as G = PB,
 //! H_uu, H_uu = L L', H_ux' = S + A'G, F = PA, X = L⁻¹, M = X H_ux, K = −X'M and
 //! P_k = Q + A'F − M'M; the work that does not depend on L runs between the columns of the
-//! factor, hiding its serial square roots and divisions.
+//! factor, hiding its serial square roots and divisions. The sweeps keep X and apply
+//! H_uu⁻¹ = X'X (no substitution chains).
 
 // Index loops here mirror the matrix formulas and the row layout's index arithmetic.
 #![allow(clippy::needless_range_loop)]
