@@ -15,7 +15,7 @@
 use nalgebra::SVector;
 
 use crate::dims::*;
-use crate::qp::{QpSolution, StageQp};
+use crate::qp::{BrakeRow, QpSolution, StageQp};
 use crate::riccati::{HessianShift, RowTerms};
 
 /// Which constraint a row is.
@@ -55,15 +55,11 @@ impl SharedBrakeRows {
     /// The shared table of `qp`'s states 1..=N, if they share one grouped by axis.
     fn of(qp: &StageQp) -> Option<Self> {
         let first = &qp.state.get(1)?.brake;
-        // An unused row (no coefficient, no bound, see `BrakeRow::INACTIVE`) is 0 whichever
-        // axis it names.
-        let unused = |r: &crate::qp::BrakeRow| {
-            r.coef_q == 0.0 && r.coef_v == 0.0 && r.upper == f64::INFINITY
-        };
+        // An unused row (no coefficient, no bound) is 0 on whichever axis its place names.
         let grouped = first
             .iter()
             .enumerate()
-            .all(|(j, r)| r.axis == j / BRAKE_ROWS_PER_AXIS || unused(r));
+            .all(|(j, r)| r.axis == j / BRAKE_ROWS_PER_AXIS || *r == BrakeRow::INACTIVE);
         if !grouped || qp.state[2..].iter().any(|s| s.brake != *first) {
             return None;
         }
@@ -73,7 +69,7 @@ impl SharedBrakeRows {
         })
     }
 
-    /// The rows' values at a finite x, as [`crate::qp::BrakeRow::eval`] computes each
+    /// The rows' values at a finite x, as [`BrakeRow::eval`] computes each
     /// (coef_q·q_i + coef_v·q̇_i, the same operations in the same order; an unused row's 0 may
     /// differ in its sign).
     #[inline(always)]
@@ -414,14 +410,18 @@ mod tests {
         RowLayout::new(n).eval(&qp, &sol.x, &sol.u, &mut own);
         // Bit for bit where a row is used (the same products and sums), and 0 where not.
         let brake_start = n * (NU + NX);
-        for (r, (a, b)) in fast.iter().zip(&own).enumerate() {
-            let row = &qp.state[1].brake[(r.max(brake_start) - brake_start) % NB];
-            let used = r < brake_start || row.upper.is_finite();
-            assert!(if used {
-                a.to_bits() == b.to_bits()
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&fast[..brake_start]), bits(&own[..brake_start]));
+        for (j, (a, b)) in fast[brake_start..]
+            .iter()
+            .zip(&own[brake_start..])
+            .enumerate()
+        {
+            if qp.state[1].brake[j % NB].upper.is_finite() {
+                assert_eq!(a.to_bits(), b.to_bits(), "braking row {j}");
             } else {
-                *a == 0.0 && *b == 0.0
-            });
+                assert!(*a == 0.0 && *b == 0.0, "unused braking row {j}");
+            }
         }
         assert!(own[brake_start..].iter().any(|v| *v != 0.0));
         // One state with rows of its own: no shared table.
@@ -434,7 +434,7 @@ mod tests {
         let n = 2;
         let layout = RowLayout::new(n);
         let mut qp = StageQp::zeros(n);
-        qp.state[2].brake[3] = crate::qp::BrakeRow {
+        qp.state[2].brake[3] = BrakeRow {
             axis: 1,
             coef_q: 0.6,
             coef_v: 0.8,
