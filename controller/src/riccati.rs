@@ -383,7 +383,10 @@ impl Riccati {
         for k in (0..n).rev() {
             // The next stage's inputs, asked for before this stage's work: where the caller's
             // loop has evicted them (the `riccati_factor_409_cold` bench) their loads then
-            // overlap this stage's arithmetic; cached, it changes nothing.
+            // overlap this stage's arithmetic; cached, it changes nothing. Not the braking rows
+            // (2 KiB a state): most states have no weighted row, so the factorisation never
+            // reads them, and fetching them anyway cost 14 % of a factorisation in
+            // `cuebench run`.
             if k > 0 {
                 let j = k - 1;
                 let c = &qp.cost[j];
@@ -391,7 +394,6 @@ impl Riccati {
                 prefetch(&c.s);
                 prefetch(&c.r);
                 prefetch(&qp.dynamics[j]);
-                prefetch(&qp.state[j].brake);
                 prefetch(&shift.x_diag[j]);
                 prefetch(&shift.u_diag[j]);
                 prefetch(&shift.brake_weight[j]);
