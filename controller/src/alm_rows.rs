@@ -42,13 +42,14 @@ const BRAKE_ROWS_PER_AXIS: usize = 2 * BRAKE_CHORDS;
 
 /// The braking rows every state x_1 … x_N shares, when they share one table (as the QP builder
 /// makes them), with each row's axis the one its place in a table grouped by axis names
-/// (rows `BRAKE_ROWS_PER_AXIS`·i … of axis i): their coefficients by column, so evaluating a
-/// stage's rows reads 1 KiB that stays in the cache instead of its own 2 KiB of rows, and
-/// vectorises over each axis's rows.
+/// (rows `BRAKE_ROWS_PER_AXIS`·i … of axis i): their coefficients and bounds by column, so
+/// evaluating a stage's rows, or writing their bounds, reads 1.5 KiB that stays in the cache
+/// instead of its own 2 KiB of rows, and vectorises over each axis's rows.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct SharedBrakeRows {
     coef_q: [f64; NB],
     coef_v: [f64; NB],
+    upper: [f64; NB],
 }
 
 impl SharedBrakeRows {
@@ -66,6 +67,7 @@ impl SharedBrakeRows {
         Some(Self {
             coef_q: std::array::from_fn(|j| first[j].coef_q),
             coef_v: std::array::from_fn(|j| first[j].coef_v),
+            upper: std::array::from_fn(|j| first[j].upper),
         })
     }
 
@@ -166,9 +168,13 @@ impl RowLayout {
             lo[o..o + NX].copy_from_slice(st.lo.as_slice());
             hi[o..o + NX].copy_from_slice(st.hi.as_slice());
             let o = b + (k - 1) * NB;
-            for (j, row) in st.brake.iter().enumerate() {
-                lo[o + j] = f64::NEG_INFINITY;
-                hi[o + j] = row.upper;
+            lo[o..o + NB].fill(f64::NEG_INFINITY);
+            if let Some(shared) = &self.shared_brake {
+                hi[o..o + NB].copy_from_slice(&shared.upper);
+                continue;
+            }
+            for (h, row) in hi[o..o + NB].iter_mut().zip(&st.brake) {
+                *h = row.upper;
             }
         }
     }
@@ -390,7 +396,7 @@ mod tests {
     }
 
     #[test]
-    fn a_shared_braking_table_evaluates_as_every_states_own_rows_do() {
+    fn a_shared_braking_table_evaluates_and_bounds_as_every_states_own_rows_do() {
         // The QP builder's rows: one table grouped by axis for every state.
         let config = crate::config::MpcConfig::default();
         let n = 6;
@@ -424,6 +430,17 @@ mod tests {
             }
         }
         assert!(own[brake_start..].iter().any(|v| *v != 0.0));
+        // The bounds from the table are every state's own, bit for bit.
+        let bounds = |layout: &RowLayout| {
+            let (mut lo, mut hi) = (vec![0.0; layout.len()], vec![0.0; layout.len()]);
+            layout.bounds(&qp, &mut lo, &mut hi);
+            (bits(&lo), bits(&hi))
+        };
+        let (from_table, own_bounds) = (bounds(&shared), bounds(&RowLayout::new(n)));
+        assert_eq!(from_table, own_bounds);
+        assert!(own_bounds.1[brake_start..]
+            .iter()
+            .any(|h| f64::from_bits(*h).is_finite()));
         // One state with rows of its own: no shared table.
         qp.state[3].brake[5].upper += 1.0;
         assert!(RowLayout::of(&qp).shared_brake.is_none());
