@@ -52,8 +52,23 @@ struct SharedBrakeRows {
     upper: [f64; NB],
 }
 
+/// Whether two tables of braking rows are the same bits (so anything computed from one is
+/// computed from the other), in one branch-free pass that vectorises.
+#[inline(always)]
+fn same_bits(a: &[BrakeRow; NB], b: &[BrakeRow; NB]) -> bool {
+    let mut diff = 0_u64;
+    for (x, y) in a.iter().zip(b) {
+        diff |= (x.axis ^ y.axis) as u64
+            | (x.coef_q.to_bits() ^ y.coef_q.to_bits())
+            | (x.coef_v.to_bits() ^ y.coef_v.to_bits())
+            | (x.upper.to_bits() ^ y.upper.to_bits());
+    }
+    diff == 0
+}
+
 impl SharedBrakeRows {
-    /// The shared table of `qp`'s states 1..=N, if they share one grouped by axis.
+    /// The shared table of `qp`'s states 1..=N, if they share one (bit for bit) grouped by
+    /// axis.
     fn of(qp: &StageQp) -> Option<Self> {
         let first = &qp.state.get(1)?.brake;
         // An unused row (no coefficient, no bound) is 0 on whichever axis its place names.
@@ -61,7 +76,7 @@ impl SharedBrakeRows {
             .iter()
             .enumerate()
             .all(|(j, r)| r.axis == j / BRAKE_ROWS_PER_AXIS || *r == BrakeRow::INACTIVE);
-        if !grouped || qp.state[2..].iter().any(|s| s.brake != *first) {
+        if !grouped || qp.state[2..].iter().any(|s| !same_bits(&s.brake, first)) {
             return None;
         }
         Some(Self {
@@ -443,6 +458,12 @@ mod tests {
             .any(|h| f64::from_bits(*h).is_finite()));
         // One state with rows of its own: no shared table.
         qp.state[3].brake[5].upper += 1.0;
+        assert!(RowLayout::of(&qp).shared_brake.is_none());
+        // Nor with a coefficient one ulp off.
+        qp.state[3].brake = qp.state[1].brake;
+        assert!(RowLayout::of(&qp).shared_brake.is_some());
+        let c = &mut qp.state[n].brake[NB - 1].coef_v;
+        *c = f64::from_bits(c.to_bits() ^ 1);
         assert!(RowLayout::of(&qp).shared_brake.is_none());
     }
 
