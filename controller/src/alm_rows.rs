@@ -40,6 +40,12 @@ pub(crate) struct RowRef {
 /// Rows per axis in a braking table grouped by axis (towards both limits).
 const BRAKE_ROWS_PER_AXIS: usize = 2 * BRAKE_CHORDS;
 
+/// Rows per chunk of the per-row passes (see [`RowLayout::chunks`]): each chunk is one
+/// branch-free pass, checked once for a rare event (a changed row). A whole number of states'
+/// braking rows, so a chunk of braking rows starts at a state's first one.
+pub(crate) const ROW_CHUNK: usize = 256;
+const _: () = assert!(ROW_CHUNK.is_multiple_of(NB));
+
 /// The braking rows every state x_1 … x_N shares, when they share one table (as the QP builder
 /// makes them), with each row's axis the one its place in a table grouped by axis names
 /// (rows `BRAKE_ROWS_PER_AXIS`·i … of axis i): their coefficients and bounds by column, so
@@ -143,6 +149,21 @@ impl RowLayout {
 
     fn brake_start(&self) -> usize {
         self.n * (NU + NX)
+    }
+
+    /// The rows as (start, end) of chunks of at most [`ROW_CHUNK`] rows: the input and state
+    /// rows from row 0, then the braking rows from their own start (the last chunk of each
+    /// part may be shorter). Rows in order, so passes over the chunks see every row once, in
+    /// order.
+    #[inline(always)]
+    pub fn chunks(&self) -> impl Iterator<Item = (usize, usize)> {
+        let (b, m) = (self.brake_start(), self.len());
+        let part = |from: usize, to: usize| {
+            (from..to)
+                .step_by(ROW_CHUNK)
+                .map(move |start| (start, (start + ROW_CHUNK).min(to)))
+        };
+        part(0, b).chain(part(b, m))
     }
 
     /// Where row `r` is.
@@ -346,6 +367,67 @@ impl RowLayout {
     }
 }
 
+/// The bounds of every row (`lo`, `hi`, as [`RowLayout::bounds`] writes them) and, when the
+/// states share one braking table, those of a chunk of braking rows once: the table's bounds
+/// repeated over [`ROW_CHUNK`] rows. A pass over a chunk of braking rows then reads its bounds
+/// from those 4 KiB, which stay in the cache, instead of 4 KiB of its own (braking rows are
+/// two thirds of all rows, and the passes are bound by the data they read).
+#[derive(Clone, Debug)]
+pub(crate) struct RowBounds {
+    pub lo: Vec<f64>,
+    pub hi: Vec<f64>,
+    brake_start: usize,
+    shared: bool,
+    shared_lo: [f64; ROW_CHUNK],
+    shared_hi: [f64; ROW_CHUNK],
+}
+
+impl Default for RowBounds {
+    fn default() -> Self {
+        Self {
+            lo: Vec::new(),
+            hi: Vec::new(),
+            brake_start: 0,
+            shared: false,
+            shared_lo: [f64::NEG_INFINITY; ROW_CHUNK],
+            shared_hi: [0.0; ROW_CHUNK],
+        }
+    }
+}
+
+impl RowBounds {
+    /// The bounds of `qp`'s rows in `layout` (not checked: see [`check_bounds`]).
+    #[inline(always)]
+    pub fn set(&mut self, layout: &RowLayout, qp: &StageQp) {
+        let m = layout.len();
+        self.lo.resize(m, 0.0);
+        self.hi.resize(m, 0.0);
+        layout.bounds(qp, &mut self.lo, &mut self.hi);
+        self.brake_start = layout.brake_start();
+        self.shared = false;
+        if let Some(table) = &layout.shared_brake {
+            self.shared = true;
+            // Braking rows are one-sided (`bounds` writes −∞ below every one).
+            self.shared_lo = [f64::NEG_INFINITY; ROW_CHUNK];
+            for (j, h) in self.shared_hi.iter_mut().enumerate() {
+                *h = table.upper[j % NB];
+            }
+        }
+    }
+
+    /// The bounds of rows `start..end`, a chunk of [`RowLayout::chunks`] of the layout they
+    /// were set for: the same values as `lo[start..end]` and `hi[start..end]`, bit for bit.
+    #[inline(always)]
+    pub fn chunk(&self, start: usize, end: usize) -> (&[f64], &[f64]) {
+        if self.shared && start >= self.brake_start {
+            debug_assert!((start - self.brake_start).is_multiple_of(NB));
+            let len = end - start;
+            return (&self.shared_lo[..len], &self.shared_hi[..len]);
+        }
+        (&self.lo[start..end], &self.hi[start..end])
+    }
+}
+
 /// Whether every bound pair is ordered (`lo ≤ hi`; false for an inverted or NaN pair: an empty
 /// box), and whether the bounds equal `(was_lo, was_hi)`, in one branch-free pass.
 #[inline(always)]
@@ -456,6 +538,18 @@ mod tests {
         assert!(own_bounds.1[brake_start..]
             .iter()
             .any(|h| f64::from_bits(*h).is_finite()));
+        // Per chunk as well, from the repeated table.
+        let mut row_bounds = RowBounds::default();
+        row_bounds.set(&shared, &qp);
+        let mut seen = 0;
+        for (start, end) in shared.chunks() {
+            assert_eq!(start, seen, "chunks in order, none skipped");
+            let (lo, hi) = row_bounds.chunk(start, end);
+            assert_eq!(bits(lo), own_bounds.0[start..end]);
+            assert_eq!(bits(hi), own_bounds.1[start..end]);
+            seen = end;
+        }
+        assert_eq!(seen, shared.len());
         // One state with rows of its own: no shared table.
         qp.state[3].brake[5].upper += 1.0;
         assert!(RowLayout::of(&qp).shared_brake.is_none());

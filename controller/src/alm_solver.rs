@@ -24,7 +24,7 @@ use nalgebra::{SMatrix, SVector};
 
 // Row equilibration shared with ADMM (every row here has a finite bound, so never 0).
 use crate::admm_solver::row_weight;
-use crate::alm_rows::{check_bounds, RowArrays, RowLayout};
+use crate::alm_rows::{check_bounds, RowArrays, RowBounds, RowLayout, ROW_CHUNK};
 use crate::clock::Clock;
 use crate::dims::*;
 use crate::mat_vec::{self, dot};
@@ -105,10 +105,6 @@ const STALE_OUTER_ITERATIONS: usize = 8;
 /// The first bracket of the line search: τ ∈ [0, 4] (the Newton point is τ = 1).
 const LINE_SEARCH_START_MAX: f64 = 4.0;
 
-/// Rows per chunk of the per-row passes that look for a rare event (a changed row): each chunk
-/// is one branch-free pass, checked once.
-const ROW_CHUNK: usize = 256;
-
 /// v clamped to [lo, hi] (lo ≤ hi, checked when the rows are collected): `f64::clamp` without
 /// its assertion, so the per-row passes stay branch-free.
 #[inline(always)]
@@ -120,15 +116,6 @@ fn project(v: f64, lo: f64, hi: f64) -> f64 {
     } else {
         v
     }
-}
-
-/// The rows of the chunked passes, as (start, end) of each chunk of [`ROW_CHUNK`] rows (the
-/// last one shorter) of `m` rows.
-#[inline(always)]
-fn row_chunks(m: usize) -> impl Iterator<Item = (usize, usize)> {
-    (0..m)
-        .step_by(ROW_CHUNK)
-        .map(move |start| (start, (start + ROW_CHUNK).min(m)))
 }
 
 /// Whether a row's values v0 and v1 at both ends of a line-search bracket lie in [lo, hi]
@@ -154,8 +141,7 @@ pub struct AlmSolver {
     shift: HessianShift,
     /// Row layout of the last problem (see [`RowLayout`]), bounds and penalties μ_i per row.
     layout: RowLayout,
-    lo: Vec<f64>,
-    hi: Vec<f64>,
+    bounds: RowBounds,
     mu: Vec<f64>,
     lambda: Vec<f64>,
     /// λ_i/μ_i (changes only with the multipliers and penalties).
@@ -219,8 +205,7 @@ impl AlmSolver {
             riccati: Riccati::new(n),
             shift: HessianShift::zeros(n),
             layout: RowLayout::default(),
-            lo: Vec::new(),
-            hi: Vec::new(),
+            bounds: RowBounds::default(),
             mu: Vec::new(),
             lambda: Vec::new(),
             lambda_mu: Vec::new(),
@@ -279,8 +264,6 @@ impl AlmSolver {
         self.layout = RowLayout::of(qp);
         let m = self.layout.len();
         for v in [
-            &mut self.lo,
-            &mut self.hi,
             &mut self.mu,
             &mut self.lambda,
             &mut self.lambda_mu,
@@ -290,8 +273,9 @@ impl AlmSolver {
         ] {
             v.resize(m, 0.0);
         }
-        self.layout.bounds(qp, &mut self.lo, &mut self.hi);
-        let (ok, same) = check_bounds(&self.lo, &self.hi, &self.initial_lo, &self.initial_hi);
+        self.bounds.set(&self.layout, qp);
+        let (lo, hi) = (&self.bounds.lo, &self.bounds.hi);
+        let (ok, same) = check_bounds(lo, hi, &self.initial_lo, &self.initial_hi);
         // The initial penalties depend only on the bounds, which rarely change between cycles.
         if !same {
             self.mu_initial.resize(m, 0.0);
@@ -301,16 +285,16 @@ impl AlmSolver {
                 .mu_initial
                 .iter_mut()
                 .zip(self.mu_max.iter_mut())
-                .zip(&self.lo)
-                .zip(&self.hi)
+                .zip(lo)
+                .zip(hi)
             {
                 // A row without a finite bound is inert; any positive μ keeps λ/μ defined.
                 let w = row_weight(lo, hi);
                 *mu = if w > 0.0 { mu0 * w } else { 1.0 };
                 *cap = mu_cap * w;
             }
-            self.initial_lo.clone_from(&self.lo);
-            self.initial_hi.clone_from(&self.hi);
+            self.initial_lo.clone_from(lo);
+            self.initial_hi.clone_from(hi);
         }
         self.layout.gather_duals(sol, &mut self.lambda);
         self.residual_prev.resize(m, 0.0);
@@ -339,14 +323,16 @@ impl AlmSolver {
     /// factorisation (which makes the changed rows moot): one pass over four arrays.
     #[inline(always)]
     fn initial_pattern(&mut self) {
-        for (((a, &c), &q), (&lo, &hi)) in self
-            .active
-            .iter_mut()
-            .zip(&self.cw)
-            .zip(&self.lambda_mu)
-            .zip(self.lo.iter().zip(&self.hi))
-        {
-            *a = side(c + q, lo, hi);
+        for (start, end) in self.layout.chunks() {
+            let (lo, hi) = self.bounds.chunk(start, end);
+            for (((a, &c), &q), (&lo, &hi)) in self.active[start..end]
+                .iter_mut()
+                .zip(&self.cw[start..end])
+                .zip(&self.lambda_mu[start..end])
+                .zip(lo.iter().zip(hi))
+            {
+                *a = side(c + q, lo, hi);
+            }
         }
     }
 
@@ -368,11 +354,11 @@ impl AlmSolver {
     fn update_rows(&mut self, tau: Option<f64>) {
         self.changed.clear();
         let mut fit = true;
-        for (start, end) in row_chunks(self.cw.len()) {
+        for (start, end) in self.layout.chunks() {
             let cw = &mut self.cw[start..end];
             let active = &mut self.active[start..end];
             let (cn, q) = (&self.cw_newton[start..end], &self.lambda_mu[start..end]);
-            let (lo, hi) = (&self.lo[start..end], &self.hi[start..end]);
+            let (lo, hi) = self.bounds.chunk(start, end);
             let (mu, then) = (&self.mu[start..end], &self.shift_factored[start..end]);
             // Branch-free over the chunk (it vectorises); the rare chunk with a changed row is
             // scanned again for it.
@@ -409,9 +395,9 @@ impl AlmSolver {
     /// Whether the active pattern at the Newton point (`cw_newton`) is the current one.
     #[inline(always)]
     fn newton_pattern_unchanged(&self) -> bool {
-        for (start, end) in row_chunks(self.cw.len()) {
+        for (start, end) in self.layout.chunks() {
             let (cn, q) = (&self.cw_newton[start..end], &self.lambda_mu[start..end]);
-            let (lo, hi) = (&self.lo[start..end], &self.hi[start..end]);
+            let (lo, hi) = self.bounds.chunk(start, end);
             let a = &self.active[start..end];
             // No early exit within a chunk: the pass vectorises.
             let mut differs = false;
@@ -432,8 +418,8 @@ impl AlmSolver {
             active: &self.active,
             lambda: &self.lambda,
             mu: &self.mu,
-            lo: &self.lo,
-            hi: &self.hi,
+            lo: &self.bounds.lo,
+            hi: &self.bounds.hi,
         };
         self.layout
             .scatter_linear(qp, rows, &mut self.lin_x, &mut self.lin_u);
@@ -478,13 +464,10 @@ impl AlmSolver {
     #[inline(always)]
     fn collect_line_rows(&mut self, tau_max: f64, mut g: f64) -> f64 {
         self.line_rows.clear();
-        for (start, end) in row_chunks(self.cw.len()) {
+        for (start, end) in self.layout.chunks() {
             let (cw, cn) = (&self.cw[start..end], &self.cw_newton[start..end]);
-            let (q, lo, hi) = (
-                &self.lambda_mu[start..end],
-                &self.lo[start..end],
-                &self.hi[start..end],
-            );
+            let q = &self.lambda_mu[start..end];
+            let (lo, hi) = self.bounds.chunk(start, end);
             // Branch-free over the chunk (it vectorises): whether any row is outside its box at
             // either end. Active rows are outside at τ = 0, so a chunk without such a row adds
             // nothing to g either, and the sum runs over the rows in their order as before.
@@ -706,13 +689,10 @@ impl AlmSolver {
         let (eps, decrease, growth) = (st.eps_abs, st.residual_decrease, st.penalty_growth);
         let mut lanes = [0.0_f64; 4];
         let mut grow = [false; ROW_CHUNK];
-        for (start, end) in row_chunks(self.cw.len()) {
+        for (start, end) in self.layout.chunks() {
             let len = end - start;
-            let (cw, lo, hi) = (
-                &self.cw[start..end],
-                &self.lo[start..end],
-                &self.hi[start..end],
-            );
+            let cw = &self.cw[start..end];
+            let (lo, hi) = self.bounds.chunk(start, end);
             let mu = &self.mu[start..end];
             let lambda = &mut self.lambda[start..end];
             let q = &mut self.lambda_mu[start..end];
