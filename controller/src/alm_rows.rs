@@ -97,16 +97,17 @@ impl SharedBrakeRows {
     /// differ in its sign).
     #[inline(always)]
     fn eval(&self, x: &StateVector, out: &mut [f64]) {
+        const R: usize = BRAKE_ROWS_PER_AXIS;
         for i in 0..N_AXES {
             let (q, v) = (x[i], x[IV + i]);
-            let rows = i * BRAKE_ROWS_PER_AXIS..(i + 1) * BRAKE_ROWS_PER_AXIS;
-            for ((o, &cq), &cv) in out[rows.clone()]
-                .iter_mut()
-                .zip(&self.coef_q[rows.clone()])
-                .zip(&self.coef_v[rows])
-            {
-                *o = cq * q + cv * v;
-            }
+            let rows = i * R..(i + 1) * R;
+            // Every load before the first store, in fixed-size blocks: the compiler cannot
+            // tell `out` from the table (both live in the solver), so row by row it would have
+            // to keep each store before the next load, one row at a time.
+            let cq: [f64; R] = self.coef_q[rows.clone()].try_into().expect("R rows");
+            let cv: [f64; R] = self.coef_v[rows.clone()].try_into().expect("R rows");
+            let values: [f64; R] = std::array::from_fn(|j| cq[j] * q + cv[j] * v);
+            out[rows].copy_from_slice(&values);
         }
     }
 }

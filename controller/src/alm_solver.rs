@@ -125,6 +125,12 @@ fn inside_at_both_ends(v0: f64, v1: f64, lo: f64, hi: f64) -> bool {
     (v0 >= lo) & (v0 <= hi) & (v1 >= lo) & (v1 <= hi)
 }
 
+/// The four entries of `a` from `b` (a fixed-size block).
+#[inline(always)]
+fn four(a: &[f64], b: usize) -> [f64; 4] {
+    a[b..b + 4].try_into().expect("a block of four rows")
+}
+
 /// −1 below the lower bound, +1 above the upper bound, 0 inside.
 #[inline]
 fn side(v: f64, lo: f64, hi: f64) -> i8 {
@@ -697,23 +703,46 @@ impl AlmSolver {
             let lambda = &mut self.lambda[start..end];
             let q = &mut self.lambda_mu[start..end];
             let prev = &mut self.residual_prev[start..end];
+            // One row: (λ, λ/μ for an unchanged penalty, residual, growth) from (c'w, λ/μ, lo,
+            // hi, μ, previous residual).
+            let row = |c: f64, q: f64, lo: f64, hi: f64, mu: f64, prev: f64| {
+                let v = c + q;
+                let p = project(v, lo, hi);
+                let (r, d) = ((c - p).abs(), v - p);
+                // No previous residual in the first update: no penalty grows.
+                let g = !first & (r > eps) & (r > decrease * prev);
+                // λ/μ = v − Π(v) for an unchanged penalty (no division).
+                (mu * d, d, r, g)
+            };
             let mut any = false;
-            for i in 0..len {
-                let c = cw[i];
-                let v = c + q[i];
-                let p = project(v, lo[i], hi[i]);
-                let r = (c - p).abs();
-                let d = v - p;
-                lambda[i] = mu[i] * d;
+            // Blocks of four rows, one per lane, every load before the first store: the
+            // compiler cannot tell these arrays apart (the solver owns them all), so row by
+            // row it keeps each store before the next row's loads and the pass runs scalar.
+            let whole = len - len % 4;
+            for b in (0..whole).step_by(4) {
+                let (c4, q4, lo4, hi4) = (four(cw, b), four(q, b), four(lo, b), four(hi, b));
+                let (mu4, prev4) = (four(mu, b), four(prev, b));
+                let rows: [_; 4] =
+                    std::array::from_fn(|l| row(c4[l], q4[l], lo4[l], hi4[l], mu4[l], prev4[l]));
+                for l in 0..4 {
+                    lanes[l] = if rows[l].2 > lanes[l] {
+                        rows[l].2
+                    } else {
+                        lanes[l]
+                    };
+                }
+                lambda[b..b + 4].copy_from_slice(&rows.map(|r| r.0));
+                q[b..b + 4].copy_from_slice(&rows.map(|r| r.1));
+                prev[b..b + 4].copy_from_slice(&rows.map(|r| r.2));
+                grow[b..b + 4].copy_from_slice(&rows.map(|r| r.3));
+                any |= rows.iter().fold(false, |a, r| a | r.3);
+            }
+            for i in whole..len {
+                let (l, d, r, g) = row(cw[i], q[i], lo[i], hi[i], mu[i], prev[i]);
                 let lane = &mut lanes[i % 4];
                 *lane = if r > *lane { r } else { *lane };
-                // No previous residual in the first update: no penalty grows.
-                let g = !first & (r > eps) & (r > decrease * prev[i]);
-                grow[i] = g;
+                (lambda[i], q[i], prev[i], grow[i]) = (l, d, r, g);
                 any |= g;
-                // λ/μ = v − Π(v) for an unchanged penalty (no division).
-                q[i] = d;
-                prev[i] = r;
             }
             if any {
                 let mu = &mut self.mu[start..end];
