@@ -366,21 +366,45 @@ impl AlmSolver {
             let (cn, q) = (&self.cw_newton[start..end], &self.lambda_mu[start..end]);
             let (lo, hi) = self.bounds.chunk(start, end);
             let (mu, then) = (&self.mu[start..end], &self.shift_factored[start..end]);
-            // Branch-free over the chunk (it vectorises); the rare chunk with a changed row is
-            // scanned again for it.
+            // One row: its value after the step, its side, and whether its Hessian term
+            // differs from the factorised one.
+            let row = |c: f64, cn: f64, q: f64, lo: f64, hi: f64, mu: f64, then: f64| {
+                let c = match tau {
+                    Some(tau) => c + (cn - c) * tau,
+                    None => c,
+                };
+                let a = side(c + q, lo, hi);
+                let now = if a != 0 { mu } else { 0.0 };
+                (c, a, now != then)
+            };
+            // Branch-free over the chunk, in blocks of four rows with every load before the
+            // first store (see `update_multipliers`: so it vectorises); the rare chunk with a
+            // changed row is scanned again for it.
             let mut differs = false;
-            for (((c, &cn), (a, &q)), ((&lo, &hi), (&mu, &then))) in cw
-                .iter_mut()
-                .zip(cn)
-                .zip(active.iter_mut().zip(q))
-                .zip(lo.iter().zip(hi).zip(mu.iter().zip(then)))
-            {
-                if let Some(tau) = tau {
-                    *c += (cn - *c) * tau;
+            let len = end - start;
+            let whole = len - len % 4;
+            for b in (0..whole).step_by(4) {
+                let (c4, cn4, q4, lo4, hi4) = (
+                    four(cw, b),
+                    four(cn, b),
+                    four(q, b),
+                    four(lo, b),
+                    four(hi, b),
+                );
+                let (mu4, then4) = (four(mu, b), four(then, b));
+                let rows: [_; 4] = std::array::from_fn(|l| {
+                    row(c4[l], cn4[l], q4[l], lo4[l], hi4[l], mu4[l], then4[l])
+                });
+                if tau.is_some() {
+                    cw[b..b + 4].copy_from_slice(&rows.map(|r| r.0));
                 }
-                *a = side(*c + q, lo, hi);
-                let now = if *a != 0 { mu } else { 0.0 };
-                differs |= now != then;
+                active[b..b + 4].copy_from_slice(&rows.map(|r| r.1));
+                differs |= rows.iter().fold(false, |d, r| d | r.2);
+            }
+            for i in whole..len {
+                let (c, a, d) = row(cw[i], cn[i], q[i], lo[i], hi[i], mu[i], then[i]);
+                (cw[i], active[i]) = (c, a);
+                differs |= d;
             }
             if differs {
                 for (i, ((&a, &mu), &then)) in active.iter().zip(mu).zip(then).enumerate() {
