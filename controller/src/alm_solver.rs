@@ -406,12 +406,15 @@ impl AlmSolver {
                 (cw[i], active[i]) = (c, a);
                 differs |= d;
             }
-            if differs {
+            // Past MAX_CORRECTIONS changed rows only the overflow matters (the next step
+            // factorises afresh), so no later chunk needs its scan.
+            if differs && fit {
                 for (i, ((&a, &mu), &then)) in active.iter().zip(mu).zip(then).enumerate() {
                     let now = if a != 0 { mu } else { 0.0 };
                     if now != then {
                         if self.changed.len() == MAX_CORRECTIONS {
                             fit = false;
+                            break;
                         } else {
                             self.changed.push((start + i, now - then));
                         }
