@@ -46,6 +46,9 @@ const BRAKE_ROWS_PER_AXIS: usize = 2 * BRAKE_CHORDS;
 pub(crate) const ROW_CHUNK: usize = 256;
 const _: () = assert!(ROW_CHUNK.is_multiple_of(NB));
 
+/// The lower bound of every braking row: they are one-sided (c'x ≤ upper).
+const BRAKE_LOWER: f64 = f64::NEG_INFINITY;
+
 /// The braking rows every state x_1 … x_N shares, when they share one table (as the QP builder
 /// makes them), with each row's axis the one its place in a table grouped by axis names
 /// (rows `BRAKE_ROWS_PER_AXIS`·i … of axis i): their coefficients and bounds by column, so
@@ -205,7 +208,7 @@ impl RowLayout {
             lo[o..o + NX].copy_from_slice(st.lo.as_slice());
             hi[o..o + NX].copy_from_slice(st.hi.as_slice());
             let o = b + (k - 1) * NB;
-            lo[o..o + NB].fill(f64::NEG_INFINITY);
+            lo[o..o + NB].fill(BRAKE_LOWER);
             if let Some(shared) = &self.shared_brake {
                 hi[o..o + NB].copy_from_slice(&shared.upper);
                 continue;
@@ -373,28 +376,17 @@ impl RowLayout {
 /// repeated over [`ROW_CHUNK`] rows. A pass over a chunk of braking rows then reads its bounds
 /// from those 4 KiB, which stay in the cache, instead of 4 KiB of its own (braking rows are
 /// two thirds of all rows, and the passes are bound by the data they read).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct RowBounds {
     pub lo: Vec<f64>,
     pub hi: Vec<f64>,
     brake_start: usize,
-    shared: bool,
-    shared_lo: [f64; ROW_CHUNK],
-    shared_hi: [f64; ROW_CHUNK],
+    /// The shared table's upper bounds repeated over a chunk, if the states share one.
+    shared_hi: Option<[f64; ROW_CHUNK]>,
 }
 
-impl Default for RowBounds {
-    fn default() -> Self {
-        Self {
-            lo: Vec::new(),
-            hi: Vec::new(),
-            brake_start: 0,
-            shared: false,
-            shared_lo: [f64::NEG_INFINITY; ROW_CHUNK],
-            shared_hi: [0.0; ROW_CHUNK],
-        }
-    }
-}
+/// The lower bounds of a chunk of braking rows.
+const BRAKE_LOWER_CHUNK: [f64; ROW_CHUNK] = [BRAKE_LOWER; ROW_CHUNK];
 
 impl RowBounds {
     /// The bounds of `qp`'s rows in `layout` (not checked: see [`check_bounds`]).
@@ -405,25 +397,22 @@ impl RowBounds {
         self.hi.resize(m, 0.0);
         layout.bounds(qp, &mut self.lo, &mut self.hi);
         self.brake_start = layout.brake_start();
-        self.shared = false;
-        if let Some(table) = &layout.shared_brake {
-            self.shared = true;
-            // Braking rows are one-sided (`bounds` writes −∞ below every one).
-            self.shared_lo = [f64::NEG_INFINITY; ROW_CHUNK];
-            for (j, h) in self.shared_hi.iter_mut().enumerate() {
-                *h = table.upper[j % NB];
-            }
-        }
+        self.shared_hi = layout
+            .shared_brake
+            .as_ref()
+            .map(|table| std::array::from_fn(|j| table.upper[j % NB]));
     }
 
     /// The bounds of rows `start..end`, a chunk of [`RowLayout::chunks`] of the layout they
     /// were set for: the same values as `lo[start..end]` and `hi[start..end]`, bit for bit.
     #[inline(always)]
     pub fn chunk(&self, start: usize, end: usize) -> (&[f64], &[f64]) {
-        if self.shared && start >= self.brake_start {
-            debug_assert!((start - self.brake_start).is_multiple_of(NB));
-            let len = end - start;
-            return (&self.shared_lo[..len], &self.shared_hi[..len]);
+        if let Some(shared_hi) = &self.shared_hi {
+            if start >= self.brake_start {
+                debug_assert!((start - self.brake_start).is_multiple_of(NB));
+                let len = end - start;
+                return (&BRAKE_LOWER_CHUNK[..len], &shared_hi[..len]);
+            }
         }
         (&self.lo[start..end], &self.hi[start..end])
     }
