@@ -131,6 +131,12 @@ fn four(a: &[f64], b: usize) -> [f64; 4] {
     a[b..b + 4].try_into().expect("a block of four rows")
 }
 
+/// Whether every value's bits are those of +0.0 (−0.0 and NaN are not; one branch-free pass).
+#[inline(always)]
+fn all_positive_zero(values: &[f64]) -> bool {
+    values.iter().fold(0, |bits, v| bits | v.to_bits()) == 0
+}
+
 /// −1 below the lower bound, +1 above the upper bound, 0 inside.
 #[inline]
 fn side(v: f64, lo: f64, hi: f64) -> i8 {
@@ -180,6 +186,12 @@ pub struct AlmSolver {
     column_u: Vec<Vec<InputVector>>,
     /// Last outer iteration's residual per row (for the penalty update).
     residual_prev: Vec<f64>,
+    /// Per chunk of rows ([`RowLayout::chunks`] order), whether every row's λ, λ/μ and, from
+    /// the solve's first multiplier update on (which writes them all), last residual is +0.0
+    /// (compared as bits). Most rows rest so (in `cuebench run` 99.8 %, on the synthetic
+    /// reference 96 % are in such chunks at a multiplier update), and the update skips such a
+    /// chunk while its rows stay inside their boxes: it would write what the chunk holds.
+    resting: Vec<bool>,
     lin_x: Vec<StateVector>,
     lin_u: Vec<InputVector>,
     xt: Vec<StateVector>,
@@ -230,6 +242,7 @@ impl AlmSolver {
             column_x: Vec::new(),
             column_u: Vec::new(),
             residual_prev: Vec::new(),
+            resting: Vec::new(),
             lin_x: Vec::new(),
             lin_u: Vec::new(),
             xt: Vec::new(),
@@ -321,6 +334,10 @@ impl AlmSolver {
             }
             *q = *l / mu0;
         }
+        // λ = +0.0 gives λ/μ = +0.0.
+        self.resting.clear();
+        let rest = |(start, end)| all_positive_zero(&self.lambda[start..end]);
+        self.resting.extend(self.layout.chunks().map(rest));
         self.column_rows.clear();
         ok
     }
@@ -722,10 +739,28 @@ impl AlmSolver {
         let (eps, decrease, growth) = (st.eps_abs, st.residual_decrease, st.penalty_growth);
         let mut lanes = [0.0_f64; 4];
         let mut grow = [false; ROW_CHUNK];
-        for (start, end) in self.layout.chunks() {
+        for (ci, (start, end)) in self.layout.chunks().enumerate() {
             let len = end - start;
             let cw = &self.cw[start..end];
             let (lo, hi) = self.bounds.chunk(start, end);
+            // At rest with every row inside its box the update writes what the chunk holds
+            // (λ = μ·0, λ/μ and the residual +0.0; no penalty grows, as the residual is not
+            // above residual_decrease·0), so it is skipped.
+            if self.resting[ci] {
+                let mut inside = true;
+                for ((&c, &lo), &hi) in cw.iter().zip(lo).zip(hi) {
+                    // v = c'w + λ/μ as in `row` below (−0.0 + 0.0 is +0.0).
+                    let v = c + 0.0;
+                    inside &= (v >= lo) & (v <= hi);
+                }
+                if inside {
+                    // The first update writes every residual (none is read before it).
+                    if first {
+                        self.residual_prev[start..end].fill(0.0);
+                    }
+                    continue;
+                }
+            }
             let mu = &self.mu[start..end];
             let lambda = &mut self.lambda[start..end];
             let q = &mut self.lambda_mu[start..end];
@@ -742,6 +777,8 @@ impl AlmSolver {
                 (mu * d, d, r, g)
             };
             let mut any = false;
+            // Whether any λ, λ/μ or residual written has bits other than +0.0's.
+            let mut bits = 0;
             // Blocks of four rows, one per lane, every load before the first store: the
             // compiler cannot tell these arrays apart (the solver owns them all), so row by
             // row it keeps each store before the next row's loads and the pass runs scalar.
@@ -763,6 +800,8 @@ impl AlmSolver {
                 prev[b..b + 4].copy_from_slice(&rows.map(|r| r.2));
                 grow[b..b + 4].copy_from_slice(&rows.map(|r| r.3));
                 any |= rows.iter().fold(false, |a, r| a | r.3);
+                let block = rows.map(|r| r.0.to_bits() | r.1.to_bits() | r.2.to_bits());
+                bits |= block.iter().fold(0, |b, &r| b | r);
             }
             for i in whole..len {
                 let (l, d, r, g) = row(cw[i], q[i], lo[i], hi[i], mu[i], prev[i]);
@@ -770,7 +809,10 @@ impl AlmSolver {
                 *lane = if r > *lane { r } else { *lane };
                 (lambda[i], q[i], prev[i], grow[i]) = (l, d, r, g);
                 any |= g;
+                bits |= l.to_bits() | d.to_bits() | r.to_bits();
             }
+            // λ/μ after a penalty grows is +0.0 iff λ is.
+            self.resting[ci] = bits == 0;
             if any {
                 let mu = &mut self.mu[start..end];
                 let cap = &self.mu_max[start..end];
@@ -1023,5 +1065,94 @@ impl AlmSolver {
             }
             self.pattern();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::clock::ManualClock;
+    use crate::qp_builder::{LinearOutput, QpBuilder};
+    use crate::solver::QpSolver;
+    use crate::{MpcConfig, OutputModel, StandInModel};
+
+    /// A QP of the paper's configuration at `n` stages, linearised at rest in the neutral pose,
+    /// tracking sines of amplitude `a` (m/s², and a/5 rad/s) that drive many rows to bounds.
+    fn sines_qp(n: usize, a: f64) -> StageQp {
+        let config = MpcConfig {
+            horizon_steps: n,
+            ..MpcConfig::default()
+        };
+        let builder = QpBuilder::new(&config);
+        let neutral = AxisVector::from_column_slice(&config.neutral[..N_AXES]);
+        let mut x0 = StateVector::zeros();
+        x0.fixed_rows_mut::<N_AXES>(0).copy_from(&neutral);
+        let (v, u) = (AxisVector::zeros(), InputVector::zeros());
+        let jac = StandInModel::new(neutral).output_jacobians(&neutral, &v, &u);
+        let lin = vec![LinearOutput::new(&jac, &x0, &u); n];
+        let reference: Vec<OutputVector> = (0..n)
+            .map(|k| {
+                let t = builder.grid.time[k];
+                OutputVector::from_fn(|j, _| {
+                    let base = if j == 2 { 9.81 } else { 0.0 };
+                    let amp = if j < 3 { a } else { 0.2 * a };
+                    base + amp * (2.0 * t + j as f64).sin()
+                })
+            })
+            .collect();
+        let mut qp = StageQp::zeros(n);
+        builder.build(&mut qp, &x0, &lin, &reference);
+        qp
+    }
+
+    /// The chunks the solver records as resting hold +0.0 in λ, λ/μ and the last residual,
+    /// bit for bit (else the skipped multiplier updates would differ from the full ones);
+    /// `(resting, not)` chunk counts.
+    fn check_resting(s: &AlmSolver) -> (usize, usize) {
+        let bits = |v: &[f64]| v.iter().fold(0, |b, x| b | x.to_bits());
+        let mut counts = (0, 0);
+        for (ci, (start, end)) in s.layout.chunks().enumerate() {
+            if s.resting[ci] {
+                for a in [&s.lambda, &s.lambda_mu, &s.residual_prev] {
+                    assert_eq!(bits(&a[start..end]), 0, "chunk {ci} at {start}..{end}");
+                }
+                counts.0 += 1;
+            } else {
+                counts.1 += 1;
+            }
+        }
+        counts
+    }
+
+    #[test]
+    fn resting_chunks_hold_resting_values_across_warm_and_cold_starts() {
+        let n = 120;
+        let clock = ManualClock::new(Duration::ZERO);
+        let mut solver = AlmSolver::new(AlmSettings::precise(), n);
+        let mut sol = QpSolution::zeros(n);
+        let mut seen = (0, 0);
+        // Each solve starts from the last one's plan and, every second one, multipliers, so
+        // chunks turn from active to resting and back; the others start with λ = 0 beside the
+        // last solve's residuals.
+        for (i, a) in [2.0, 0.1, 3.0, 0.05, 1.0, 0.2, 0.5].into_iter().enumerate() {
+            if i % 2 == 1 {
+                let kept = (sol.x.clone(), sol.u.clone());
+                sol = QpSolution::zeros(n);
+                (sol.x, sol.u) = kept;
+            }
+            let qp = sines_qp(n, a);
+            let report = solver.solve(&qp, &mut sol, &clock, None);
+            assert_eq!(report.status, SolveStatus::Converged, "amplitude {a}");
+            // What the solver counted as converged is (a skipped row outside its box would
+            // not be counted).
+            let tol = AlmSettings::precise().eps_abs;
+            assert!(qp.max_violation(&sol) <= 10.0 * tol, "amplitude {a}");
+            let (dual, scale) = qp.stationarity(&sol);
+            assert!(dual <= 1e-8 * scale.max(1.0), "amplitude {a}: {dual:e}");
+            let (resting, not) = check_resting(&solver);
+            seen = (seen.0 + resting, seen.1 + not);
+        }
+        // Both kinds occur, so the check is not vacuous.
+        assert!(seen.0 > 0 && seen.1 > 0, "{seen:?}");
     }
 }
