@@ -418,6 +418,49 @@ impl RowBounds {
     }
 }
 
+impl RowBounds {
+    /// Whether every bound pair is ordered (`lo ≤ hi`; false for an inverted or NaN pair: an
+    /// empty box), and whether the bounds equal those `seen` (as [`check_bounds`] on every
+    /// row finds). Where both come from a shared braking table, its rows are compared as the
+    /// table: two thirds of the rows, and the comparison reads only the rest.
+    #[inline(always)]
+    pub fn check(&self, seen: &BoundsSeen) -> (bool, bool) {
+        let same_rows = seen.lo.len() == self.lo.len();
+        match (&self.shared_hi, &seen.shared_hi) {
+            (Some(now), Some(was)) if same_rows => {
+                let b = self.brake_start;
+                let (lo, hi) = (&self.lo[..b], &self.hi[..b]);
+                let (ordered, same) = check_bounds(lo, hi, &seen.lo[..b], &seen.hi[..b]);
+                let now = &now[..NB];
+                let table_ordered = now.iter().fold(true, |o, &h| o & (BRAKE_LOWER <= h));
+                let table_same = now.iter().zip(was).fold(true, |s, (a, b)| s & (a == b));
+                (ordered & table_ordered, same & table_same)
+            }
+            _ => check_bounds(&self.lo, &self.hi, &seen.lo, &seen.hi),
+        }
+    }
+}
+
+/// The bounds something was computed from (the ALM's initial penalties): every row's, and
+/// the shared braking table's upper bounds when the rows came from one.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct BoundsSeen {
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    shared_hi: Option<[f64; NB]>,
+}
+
+impl BoundsSeen {
+    /// Records `bounds` as seen.
+    pub fn record(&mut self, bounds: &RowBounds) {
+        self.lo.clone_from(&bounds.lo);
+        self.hi.clone_from(&bounds.hi);
+        self.shared_hi = bounds
+            .shared_hi
+            .map(|chunk| std::array::from_fn(|j| chunk[j]));
+    }
+}
+
 /// Whether every bound pair is ordered (`lo ≤ hi`; false for an inverted or NaN pair: an empty
 /// box), and whether the bounds equal `(was_lo, was_hi)`, in one branch-free pass.
 #[inline(always)]
@@ -480,6 +523,67 @@ mod tests {
             }
         }
         assert_eq!(r, layout.len());
+    }
+
+    #[test]
+    fn the_bounds_check_by_table_finds_what_the_check_of_every_row_finds() {
+        let config = crate::config::MpcConfig::default();
+        let n = 5;
+        let builder = crate::qp_builder::QpBuilder::new(&config);
+        let mut base = StageQp::zeros(n);
+        for (k, s) in base.state.iter_mut().enumerate() {
+            s.brake = *builder.brake_rows();
+            s.lo = StateVector::repeat(-1.0 - k as f64);
+            s.hi = StateVector::repeat(2.0);
+        }
+        let bounds_of = |qp: &StageQp| {
+            let mut b = RowBounds::default();
+            b.set(&RowLayout::of(qp), qp);
+            b
+        };
+        let mut seen = BoundsSeen::default();
+        seen.record(&bounds_of(&base));
+        assert!(seen.shared_hi.is_some());
+        // Variants: the same; a table bound changed in every state (still shared); a state
+        // bound changed; a NaN table bound (an empty box); one state's own table (not shared).
+        let mut variants = vec![base.clone()];
+        let used = (0..NB)
+            .find(|&j| base.state[1].brake[j].upper.is_finite())
+            .unwrap();
+        let mut table = base.clone();
+        for s in table.state.iter_mut() {
+            s.brake[used].upper += 0.5;
+        }
+        variants.push(table.clone());
+        let mut state = base.clone();
+        state.state[3].hi[4] = 1.5;
+        variants.push(state);
+        let mut nan = base.clone();
+        for s in nan.state.iter_mut() {
+            s.brake[used].upper = f64::NAN;
+        }
+        variants.push(nan);
+        let mut own = base.clone();
+        own.state[2].brake[used].upper += 0.25;
+        variants.push(own);
+        let mut found = Vec::new();
+        for qp in &variants {
+            let b = bounds_of(qp);
+            let full = check_bounds(&b.lo, &b.hi, &seen.lo, &seen.hi);
+            assert_eq!(b.check(&seen), full);
+            found.push(full);
+        }
+        let expected = [(true, true), (true, false), (true, false), (false, false)];
+        assert_eq!(&found[..4], &expected);
+        assert_eq!(found[4], (true, false));
+        // Seen without a table, then checked with one: every row is compared.
+        let mut seen_own = BoundsSeen::default();
+        seen_own.record(&bounds_of(&variants[4]));
+        assert!(seen_own.shared_hi.is_none());
+        let b = bounds_of(&table);
+        let full = check_bounds(&b.lo, &b.hi, &seen_own.lo, &seen_own.hi);
+        assert_eq!(b.check(&seen_own), full);
+        assert_eq!(full, (true, false));
     }
 
     #[test]

@@ -24,7 +24,7 @@ use nalgebra::{SMatrix, SVector};
 
 // Row equilibration shared with ADMM (every row here has a finite bound, so never 0).
 use crate::admm_solver::row_weight;
-use crate::alm_rows::{check_bounds, RowArrays, RowBounds, RowLayout, ROW_CHUNK};
+use crate::alm_rows::{BoundsSeen, RowArrays, RowBounds, RowLayout, ROW_CHUNK};
 use crate::clock::Clock;
 use crate::dims::*;
 use crate::mat_vec::{self, dot};
@@ -162,8 +162,7 @@ pub struct AlmSolver {
     /// they were computed from.
     mu_initial: Vec<f64>,
     mu_max: Vec<f64>,
-    initial_lo: Vec<f64>,
-    initial_hi: Vec<f64>,
+    initial_bounds: BoundsSeen,
     /// c_i'w at the current iterate.
     cw: Vec<f64>,
     /// c_i'w at the Newton point.
@@ -229,8 +228,7 @@ impl AlmSolver {
             lambda_mu: Vec::new(),
             mu_initial: Vec::new(),
             mu_max: Vec::new(),
-            initial_lo: Vec::new(),
-            initial_hi: Vec::new(),
+            initial_bounds: BoundsSeen::default(),
             cw: Vec::new(),
             cw_newton: Vec::new(),
             active: Vec::new(),
@@ -294,7 +292,7 @@ impl AlmSolver {
         }
         self.bounds.set(&self.layout, qp);
         let (lo, hi) = (&self.bounds.lo, &self.bounds.hi);
-        let (ok, same) = check_bounds(lo, hi, &self.initial_lo, &self.initial_hi);
+        let (ok, same) = self.bounds.check(&self.initial_bounds);
         // The initial penalties depend only on the bounds, which rarely change between cycles.
         if !same {
             self.mu_initial.resize(m, 0.0);
@@ -312,32 +310,35 @@ impl AlmSolver {
                 *mu = if w > 0.0 { mu0 * w } else { 1.0 };
                 *cap = mu_cap * w;
             }
-            self.initial_lo.clone_from(lo);
-            self.initial_hi.clone_from(hi);
+            self.initial_bounds.record(&self.bounds);
         }
         self.layout.gather_duals(sol, &mut self.lambda);
         self.residual_prev.resize(m, 0.0);
         self.active.resize(m, 0);
-        // One pass: initial penalties, finite warm-start multipliers (others as 0), λ/μ. The
+        // Per chunk: initial penalties, finite warm-start multipliers (others as 0), λ/μ, and
+        // whether the chunk rests (λ = +0.0 gives λ/μ = +0.0 without the divisions). The
         // factorised Hessian terms are written by the first factorisation, which every solve
         // starts with, and the residuals by the first multiplier update.
-        for (((mu, &mu0), l), q) in self
-            .mu
-            .iter_mut()
-            .zip(&self.mu_initial)
-            .zip(self.lambda.iter_mut())
-            .zip(self.lambda_mu.iter_mut())
-        {
-            *mu = mu0;
-            if !l.is_finite() {
-                *l = 0.0;
-            }
-            *q = *l / mu0;
-        }
-        // λ = +0.0 gives λ/μ = +0.0.
         self.resting.clear();
-        let rest = |(start, end)| all_positive_zero(&self.lambda[start..end]);
-        self.resting.extend(self.layout.chunks().map(rest));
+        for (start, end) in self.layout.chunks() {
+            self.mu[start..end].copy_from_slice(&self.mu_initial[start..end]);
+            let (lambda, q) = (
+                &mut self.lambda[start..end],
+                &mut self.lambda_mu[start..end],
+            );
+            let resting = all_positive_zero(lambda);
+            if resting {
+                q.fill(0.0);
+            } else {
+                for ((l, q), &mu0) in lambda.iter_mut().zip(q).zip(&self.mu_initial[start..end]) {
+                    if !l.is_finite() {
+                        *l = 0.0;
+                    }
+                    *q = *l / mu0;
+                }
+            }
+            self.resting.push(resting);
+        }
         self.column_rows.clear();
         ok
     }
