@@ -525,14 +525,23 @@ mod tests {
         assert_eq!(r, layout.len());
     }
 
+    /// A QP of `n` stages whose states all carry the QP builder's braking rows (one table
+    /// grouped by axis), otherwise zero.
+    fn builder_table_qp(n: usize) -> StageQp {
+        let config = crate::config::MpcConfig::default();
+        let builder = crate::qp_builder::QpBuilder::new(&config);
+        let mut qp = StageQp::zeros(n);
+        for s in qp.state.iter_mut() {
+            s.brake = *builder.brake_rows();
+        }
+        qp
+    }
+
     #[test]
     fn the_bounds_check_by_table_finds_what_the_check_of_every_row_finds() {
-        let config = crate::config::MpcConfig::default();
         let n = 5;
-        let builder = crate::qp_builder::QpBuilder::new(&config);
-        let mut base = StageQp::zeros(n);
+        let mut base = builder_table_qp(n);
         for (k, s) in base.state.iter_mut().enumerate() {
-            s.brake = *builder.brake_rows();
             s.lo = StateVector::repeat(-1.0 - k as f64);
             s.hi = StateVector::repeat(2.0);
         }
@@ -588,14 +597,8 @@ mod tests {
 
     #[test]
     fn a_shared_braking_table_evaluates_and_bounds_as_every_states_own_rows_do() {
-        // The QP builder's rows: one table grouped by axis for every state.
-        let config = crate::config::MpcConfig::default();
         let n = 6;
-        let builder = crate::qp_builder::QpBuilder::new(&config);
-        let mut qp = StageQp::zeros(n);
-        for s in qp.state.iter_mut() {
-            s.brake = *builder.brake_rows();
-        }
+        let mut qp = builder_table_qp(n);
         let shared = RowLayout::of(&qp);
         assert!(shared.shared_brake.is_some());
         let mut sol = QpSolution::zeros(n);
