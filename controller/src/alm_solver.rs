@@ -187,9 +187,9 @@ pub struct AlmSolver {
     residual_prev: Vec<f64>,
     /// Per chunk of rows ([`RowLayout::chunks`] order), whether every row's λ, λ/μ and, from
     /// the solve's first multiplier update on (which writes them all), last residual is +0.0
-    /// (compared as bits). Most rows rest so (in `cuebench run` 99.8 %, on the synthetic
-    /// reference 96 % are in such chunks at a multiplier update), and the update skips such a
-    /// chunk while its rows stay inside their boxes: it would write what the chunk holds.
+    /// (compared as bits). Most chunks rest so (braking rows far from their bounds), and the
+    /// multiplier update skips such a chunk while its rows stay inside their boxes: it would
+    /// write what the chunk holds.
     resting: Vec<bool>,
     lin_x: Vec<StateVector>,
     lin_u: Vec<InputVector>,
