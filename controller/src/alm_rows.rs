@@ -416,9 +416,7 @@ impl RowBounds {
         }
         (&self.lo[start..end], &self.hi[start..end])
     }
-}
 
-impl RowBounds {
     /// Whether every bound pair is ordered (`lo ≤ hi`; false for an inverted or NaN pair: an
     /// empty box), and whether the bounds equal those `seen` (as [`check_bounds`] on every
     /// row finds). Where both come from a shared braking table, its rows are compared as the
