@@ -429,9 +429,9 @@ impl RowBounds {
                 let b = self.brake_start;
                 let (lo, hi) = (&self.lo[..b], &self.hi[..b]);
                 let (ordered, same) = check_bounds(lo, hi, &seen.lo[..b], &seen.hi[..b]);
-                let now = &now[..NB];
-                let table_ordered = now.iter().fold(true, |o, &h| o & (BRAKE_LOWER <= h));
-                let table_same = now.iter().zip(was).fold(true, |s, (a, b)| s & (a == b));
+                // The table's rows as one state's: lower bounds BRAKE_LOWER, uppers the table's.
+                let lower = &BRAKE_LOWER_CHUNK[..NB];
+                let (table_ordered, table_same) = check_bounds(lower, &now[..NB], lower, was);
                 (ordered & table_ordered, same & table_same)
             }
             _ => check_bounds(&self.lo, &self.hi, &seen.lo, &seen.hi),
