@@ -1110,12 +1110,12 @@ mod tests {
     /// bit for bit (else the skipped multiplier updates would differ from the full ones);
     /// `(resting, not)` chunk counts.
     fn check_resting(s: &AlmSolver) -> (usize, usize) {
-        let bits = |v: &[f64]| v.iter().fold(0, |b, x| b | x.to_bits());
         let mut counts = (0, 0);
         for (ci, (start, end)) in s.layout.chunks().enumerate() {
             if s.resting[ci] {
                 for a in [&s.lambda, &s.lambda_mu, &s.residual_prev] {
-                    assert_eq!(bits(&a[start..end]), 0, "chunk {ci} at {start}..{end}");
+                    let values = &a[start..end];
+                    assert!(all_positive_zero(values), "chunk {ci} at {start}..{end}");
                 }
                 counts.0 += 1;
             } else {
@@ -1146,7 +1146,7 @@ mod tests {
             assert_eq!(report.status, SolveStatus::Converged, "amplitude {a}");
             // What the solver counted as converged is (a skipped row outside its box would
             // not be counted).
-            let tol = AlmSettings::precise().eps_abs;
+            let tol = solver.settings().eps_abs;
             assert!(qp.max_violation(&sol) <= 10.0 * tol, "amplitude {a}");
             let (dual, scale) = qp.stationarity(&sol);
             assert!(dual <= 1e-8 * scale.max(1.0), "amplitude {a}: {dual:e}");
